@@ -1,0 +1,40 @@
+// film.cmd -- procedures the orchestrator uses on every film datafile made from
+// templates/ (they rely only on the parameter zring, present in all of them).
+// Usage: read "evolver/film.cmd" after loading the datafile, then call:
+//   stretch_film(f)         scale z of every vertex and of the rings by f (zring *= f);
+//                           ring vertices follow their boundary parametrisation
+//   remesh_edges(emin,emax) refine edges longer than emax, then delete edges shorter
+//                           than emin (edges between two fixed vertices are kept);
+//                           prints "@EDGES <refined> <deleted>" (vertex counts)
+//   smooth_film(a)          equiangulate, then vertex-average the free vertices once
+//                           if a = 1; prints "@SMOOTH <swapped> <averaged>"
+// Lengths in units of the ring radius R.
+
+procedure stretch_film(real fac) {
+  set vertex z z*fac;
+  zring := zring*fac;
+  recalc
+}
+
+procedure remesh_edges(real emin, real emax) {
+  local nv0;
+  local nv1;
+  nv0 := vertex_count;
+  refine edge where length > emax;
+  nv1 := vertex_count;
+  delete edge where length < emin;
+  printf "@EDGES %d %d\n", nv1 - nv0, nv1 - vertex_count
+}
+
+procedure smooth_film(integer averaging) {
+  local nswap;
+  local nfree;
+  u;
+  nswap := equi_count;
+  nfree := 0;
+  if averaging then {
+    nfree := sum(vertex where not fixed, 1);
+    V
+  };
+  printf "@SMOOTH %d %d\n", nswap, nfree
+}

@@ -1,0 +1,89 @@
+"""Contact angle ``Psi`` of the film on the plate, at every SPB vertex.
+
+Method (second order in the edge length, brief section 6): the force the film
+exerts on SPB vertex ``i`` is minus the gradient of the discrete area with respect
+to its position, summed over its whole facet fan::
+
+    F_i = -grad_i A = sum over facets f at i of  (1/2) n_f x e_f
+
+with ``n_f`` the facet's unit normal and ``e_f`` the facet's edge opposite ``i``
+(oriented so that the term points into the facet). For a smooth film ``F_i`` is the
+film's inward conormal ``u`` times the vertex's share of SPB length, and
+``u = cos(Psi) N + sin(Psi) e_y``, ``N`` the in-plane normal of :mod:`orchestrate.spb`.
+Hence::
+
+    cos Psi_i = (F_i . N_i) / sqrt((F_i . N_i)^2 + (F_i . e_y)^2)
+
+The component of ``F_i`` along the SPB tangent (a discretisation artefact of
+unequal spacing) is dropped, and dividing by the magnitude of the normal part,
+rather than by an estimated dual length, cancels the length error. At a mirror end
+the fan is half of the symmetric fan; its spurious component along the mirror
+normal is orthogonal to both ``N`` and ``e_y`` and drops out. ``Psi = pi/2``: film
+perpendicular to the plate; ``cos Psi > 0``: the film leans along ``N`` and pulls
+the SPB that way.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from orchestrate.mesh import Mesh
+from orchestrate.spb import PLATE_NORMAL, SpbChain, dual_lengths, in_plane_normals, tangents
+
+
+def area_gradient(points: np.ndarray, faces: np.ndarray,
+                  only: np.ndarray | None = None) -> np.ndarray:
+    """Gradient of the total facet area with respect to each vertex: (N, 3).
+
+    ``only``: optional vertex mask; facets touching none of these are skipped
+    (their contribution to the masked vertices is zero anyway).
+    """
+    if only is not None:
+        faces = faces[only[faces].any(axis=1)]
+    a, b, c = points[faces[:, 0]], points[faces[:, 1]], points[faces[:, 2]]
+    normal = np.cross(b - a, c - a)
+    unit = normal / np.linalg.norm(normal, axis=1)[:, None]
+    grad = np.zeros_like(points)
+    np.add.at(grad, faces[:, 0], 0.5 * np.cross(unit, c - b))
+    np.add.at(grad, faces[:, 1], 0.5 * np.cross(unit, a - c))
+    np.add.at(grad, faces[:, 2], 0.5 * np.cross(unit, b - a))
+    return grad
+
+
+@dataclass
+class ContactAngles:
+    """Per-vertex contact data along one SPB chain (arrays in chain order).
+
+    ``cos_psi``: cosine of the contact angle; ``normal``: in-plane unit normal
+    ``N``; ``tangent``; ``length``: dual length (share of SPB length, in ``R``);
+    ``force``: ``F_i = -grad_i A`` (in ``R``, per unit tension).
+    """
+
+    chain: SpbChain
+    cos_psi: np.ndarray
+    normal: np.ndarray
+    tangent: np.ndarray
+    length: np.ndarray
+    force: np.ndarray
+
+
+def contact_angles(mesh: Mesh, chains: list[SpbChain]) -> list[ContactAngles]:
+    """``cos Psi`` and in-plane normals at every vertex of every SPB chain."""
+    if not chains:
+        return []
+    mask = np.zeros(len(mesh.points), bool)
+    for ch in chains:
+        mask[ch.vertices] = True
+    force = -area_gradient(mesh.points, mesh.faces, only=mask)
+    out = []
+    for ch in chains:
+        t = tangents(mesh.points, ch)
+        n = in_plane_normals(t)
+        f = force[ch.vertices]
+        fn = np.einsum("ij,ij->i", f, n)
+        fy = f @ PLATE_NORMAL
+        cos_psi = fn / np.hypot(fn, fy)
+        out.append(ContactAngles(ch, cos_psi, n, t, dual_lengths(mesh.points, ch), f))
+    return out

@@ -1,0 +1,307 @@
+"""One long-lived Surface Evolver process, fed through stdin.
+
+Usage::
+
+    with Evolver(datafile, log_path=run_dir / "evolver.log") as ev:
+        out = ev.run("g 5; print total_area")
+
+Every batch sent by :meth:`Evolver.run` ends with a marker that Evolver itself
+prints (``printf "@@%s@@\\n", "<token>"``), so the driver knows the batch is
+finished; the token is made at run time, so an echoed command never matches it.
+Every wait has a timeout. ``ERROR``/``WARNING`` lines in Evolver's output raise
+:class:`EvolverError` carrying the command, the output tail and the datafile. A
+hung process is killed (:class:`EvolverTimeout`), a dead one reported
+(:class:`EvolverDied`); leaving the ``with`` block (normally, on an exception or
+on Ctrl-C) kills the process, and the full transcript is in the log file.
+
+Evolver reads its input in chunks of 199 characters and a token cut at a chunk
+boundary is mangled, so every line sent must be shorter than that:
+:func:`pack_statements` joins short statements into safe lines.
+"""
+
+from __future__ import annotations
+
+import atexit
+import itertools
+import logging
+import os
+import re
+import secrets
+import selectors
+import signal
+import subprocess
+import time
+import weakref
+from pathlib import Path
+from typing import IO, Iterable
+
+log = logging.getLogger(__name__)
+
+#: Longest input line Evolver reads without splitting it (its buffer is 200 bytes).
+MAX_LINE = 190
+
+#: Output lines that mean Evolver refused or failed a command.
+_PROBLEM = re.compile(r"^\s*(ERROR|WARNING)\b|^syntax error|^Syntax error|^Cannot open")
+
+_live: "weakref.WeakSet[Evolver]" = weakref.WeakSet()
+
+
+@atexit.register
+def _kill_leftovers() -> None:  # pragma: no cover - safety net at interpreter exit
+    for ev in list(_live):
+        ev.kill()
+
+
+class EvolverError(RuntimeError):
+    """Evolver reported an error or warning, or could not be driven.
+
+    Attributes: ``command`` (the batch sent), ``tail`` (the last output lines),
+    ``datafile`` (the surface being evolved), ``problems`` (the offending lines).
+    """
+
+    def __init__(self, message: str, command: str = "", tail: str = "",
+                 datafile: Path | None = None, problems: list[str] | None = None):
+        self.command = command
+        self.tail = tail
+        self.datafile = datafile
+        self.problems = problems or []
+        parts = [message]
+        if datafile is not None:
+            parts.append(f"datafile: {datafile}")
+        if command:
+            parts.append("command: " + _shorten(command, 600))
+        if tail:
+            parts.append("output tail:\n" + tail)
+        super().__init__("\n".join(parts))
+
+
+class EvolverTimeout(EvolverError):
+    """A batch did not finish within its timeout; the process was killed."""
+
+
+class EvolverDied(EvolverError):
+    """The Evolver process exited while the driver was waiting for it."""
+
+
+def _shorten(text: str, limit: int) -> str:
+    return text if len(text) <= limit else text[: limit // 2] + " ... " + text[-limit // 2:]
+
+
+def pack_statements(statements: Iterable[str], width: int = MAX_LINE - 10) -> str:
+    """Join Evolver statements with ``;`` into lines no longer than ``width``.
+
+    Each statement must itself be shorter than ``width`` (ValueError otherwise).
+    """
+    lines: list[str] = []
+    current = ""
+    for s in statements:
+        if len(s) >= width:
+            raise ValueError(f"Evolver statement of {len(s)} chars is too long: {s[:60]}...")
+        if current and len(current) + 1 + len(s) > width:
+            lines.append(current)
+            current = s
+        else:
+            current = f"{current};{s}" if current else s
+    if current:
+        lines.append(current)
+    return "\n".join(lines)
+
+
+class Evolver:
+    """A running Surface Evolver with a datafile loaded.
+
+    Parameters: ``datafile`` (the ``.fe`` to load), ``binary`` (defaults to
+    :func:`orchestrate.paths.evolver_binary`), ``log_path`` (transcript, appended),
+    ``timeout`` (default seconds per batch), ``allow_warnings`` (regexes of warning
+    lines that are expected and must not raise).
+    """
+
+    def __init__(self, datafile: Path | str, binary: Path | str | None = None,
+                 log_path: Path | str | None = None, timeout: float = 120.0,
+                 allow_warnings: Iterable[str] = ()):
+        from orchestrate.paths import evolver_binary
+
+        self.datafile = Path(datafile)
+        self.binary = Path(binary) if binary else evolver_binary()
+        self.timeout = timeout
+        self.allow_warnings = [re.compile(p) for p in allow_warnings]
+        self._log: IO[str] | None = open(log_path, "a", encoding="utf-8") if log_path else None
+        self._counter = itertools.count(1)
+        self._salt = secrets.token_hex(4)
+        self._buffer = ""
+        self.banner = ""
+        self.proc: subprocess.Popen[bytes] | None = None
+        if not self.datafile.is_file():
+            raise EvolverError(f"datafile not found: {self.datafile}", datafile=self.datafile)
+        if not (self.binary.is_file() and os.access(self.binary, os.X_OK)):
+            raise EvolverError(f"Evolver binary not found or not executable: {self.binary} "
+                               "(run `make evolver`, or set EVOLVER=/path/to/evolver)")
+        self._start()
+
+    # -- process lifetime ---------------------------------------------------------
+    def _start(self) -> None:
+        self._transcript(f"### start {self.binary} {self.datafile}\n")
+        # Own session: a Ctrl-C in the terminal reaches Python only; Python kills us.
+        self.proc = subprocess.Popen(
+            [str(self.binary), "-p1", str(self.datafile)],
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+            cwd=str(self.datafile.parent), start_new_session=True)
+        _live.add(self)
+        self._selector = selectors.DefaultSelector()
+        self._selector.register(self.proc.stdout, selectors.EVENT_READ)
+        try:
+            self.banner = self.run("", timeout=self.timeout, what="loading the datafile")
+        except EvolverError as exc:
+            self.kill()
+            raise EvolverError(f"Evolver could not load {self.datafile}",
+                               tail=exc.tail, datafile=self.datafile,
+                               problems=exc.problems) from None
+
+    @property
+    def pid(self) -> int | None:
+        return self.proc.pid if self.proc else None
+
+    def alive(self) -> bool:
+        return self.proc is not None and self.proc.poll() is None
+
+    def kill(self) -> None:
+        """Kill the process (and its process group) at once; safe to call twice."""
+        proc, self.proc = self.proc, None
+        if proc is None:
+            return
+        if proc.poll() is None:
+            try:
+                os.killpg(proc.pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                proc.kill()
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:  # pragma: no cover
+            log.error("Evolver pid %s did not die", proc.pid)
+        for stream in (proc.stdin, proc.stdout):
+            try:
+                if stream:
+                    stream.close()
+            except OSError:
+                pass
+        try:
+            self._selector.close()
+        except Exception:
+            pass
+        _live.discard(self)
+        self._transcript(f"### killed/closed pid {proc.pid}\n")
+
+    def close(self) -> None:
+        """Ask Evolver to quit; kill it if it does not within 5 s."""
+        if self.alive():
+            try:
+                assert self.proc and self.proc.stdin
+                self.proc.stdin.write(b"quit\nquit\n")
+                self.proc.stdin.flush()
+                self.proc.wait(timeout=5)
+            except (OSError, subprocess.TimeoutExpired):
+                pass
+        self.kill()
+        if self._log:
+            self._log.close()
+            self._log = None
+
+    def __enter__(self) -> "Evolver":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # -- talking --------------------------------------------------------------------
+    def _transcript(self, text: str) -> None:
+        if self._log:
+            self._log.write(text)
+            self._log.flush()
+
+    def run(self, commands: str, timeout: float | None = None, what: str = "") -> str:
+        """Send ``commands`` (lines shorter than :data:`MAX_LINE`), wait for the marker.
+
+        Returns Evolver's output for the batch with prompts removed. Raises
+        :class:`EvolverError` if any output line is an error or an unexpected warning.
+        """
+        if not self.alive():
+            raise EvolverDied("Evolver is not running", command=commands, datafile=self.datafile)
+        for line in commands.splitlines():
+            if len(line) >= MAX_LINE:
+                raise ValueError(f"line of {len(line)} chars would be split by Evolver "
+                                 f"(limit {MAX_LINE}); use pack_statements: {line[:60]}...")
+        token = f"M{self._salt}{next(self._counter)}"
+        marker = f"@@{token}@@"
+        payload = (commands.rstrip("\n") + "\n" if commands.strip() else "")
+        payload += f'printf "@@%s@@\\n", "{token}"\n'
+        self._transcript(payload if not what else f"### {what}\n{payload}")
+        assert self.proc and self.proc.stdin
+        try:
+            self.proc.stdin.write(payload.encode())
+            self.proc.stdin.flush()
+        except (BrokenPipeError, OSError):
+            out = self._drain(0.5)
+            code = self._reap()
+            raise EvolverDied(f"Evolver exited (code {code}) before the batch was sent",
+                              command=commands, tail=_tail(out), datafile=self.datafile) from None
+        out = self._read_until(marker, commands, timeout if timeout is not None else self.timeout)
+        text = out.replace("Enter command: ", "").replace("more> ", "")
+        problems = [ln for ln in text.splitlines() if _PROBLEM.search(ln)
+                    and not any(p.search(ln) for p in self.allow_warnings)]
+        if problems:
+            raise EvolverError(f"Evolver reported: {problems[0].strip()}", command=commands,
+                               tail=_tail(text), datafile=self.datafile, problems=problems)
+        return text
+
+    def _read_until(self, marker: str, command: str, timeout: float) -> str:
+        deadline = time.monotonic() + timeout
+        assert self.proc and self.proc.stdout
+        fd = self.proc.stdout.fileno()
+        while True:
+            idx = self._buffer.find(marker)
+            if idx >= 0:
+                out = self._buffer[:idx]
+                rest = self._buffer[idx + len(marker):]
+                self._buffer = rest[1:] if rest.startswith("\n") else rest
+                return out
+            left = deadline - time.monotonic()
+            if left <= 0:
+                tail = _tail(self._buffer)
+                pid = self.pid
+                self.kill()
+                raise EvolverTimeout(f"no answer within {timeout:g} s; killed Evolver pid {pid}",
+                                     command=command, tail=tail, datafile=self.datafile)
+            if self._selector.select(timeout=min(left, 1.0)):
+                chunk = os.read(fd, 1 << 16)
+                if not chunk:
+                    tail = _tail(self._buffer)
+                    code = self._reap()
+                    raise EvolverDied(f"Evolver exited (code {code}) during the batch",
+                                      command=command, tail=tail, datafile=self.datafile)
+                text = chunk.decode("utf-8", errors="replace")
+                self._transcript(text)
+                self._buffer += text
+
+    def _drain(self, wait: float) -> str:
+        out = ""
+        try:
+            assert self.proc and self.proc.stdout
+            while self._selector.select(timeout=wait):
+                chunk = os.read(self.proc.stdout.fileno(), 1 << 16)
+                if not chunk:
+                    break
+                out += chunk.decode("utf-8", errors="replace")
+        except (OSError, ValueError, AssertionError):
+            pass
+        self._transcript(out)
+        return self._buffer + out
+
+    def _reap(self) -> int | None:
+        proc = self.proc
+        code = proc.wait(timeout=5) if proc else None
+        self.kill()
+        return code
+
+
+def _tail(text: str, lines: int = 25) -> str:
+    return "\n".join(text.rstrip().splitlines()[-lines:])

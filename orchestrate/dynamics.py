@@ -1,0 +1,197 @@
+"""The collapse loop: friction-law time stepping of the SPB, in Python.
+
+Each step (brief section 2): with the SPB held fixed the film has been relaxed to a
+minimal surface; :mod:`orchestrate.contact` measures ``cos Psi`` along the SPB;
+:mod:`orchestrate.integrators` advances every SPB vertex within the plate along its
+in-plane normal with ``v = v0 cos(Psi)^(1/n)``; the film relaxes again; the mesh is
+kept fit (:mod:`orchestrate.remesh`); the step is recorded. When the neck radius
+falls below ``stop.pinch_radius`` the film is cut (:mod:`orchestrate.pinch`) and the
+run goes on to ``t - t_p = stop.after_pinch``.
+
+Internally time is ``tau = t v0 / R`` and lengths are in ``R``; recorded times are
+``t = tau * R/v0`` in the scene's time unit and speeds are in ``v0``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from orchestrate.contact import ContactAngles, contact_angles
+from orchestrate.driver import Evolver
+from orchestrate.friction import FrictionLaw
+from orchestrate.mesh import Mesh
+from orchestrate.remesh import RemeshCounts, carry_along, local_edge_length
+from orchestrate.scene import Scene
+from orchestrate.spb import SpbChain, spb_chains
+from orchestrate.surface import EXPECTED_WARNINGS, Surface
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class RelaxStats:
+    iterations: int = 0
+    residual: float = math.nan
+
+
+class Session:
+    """One Evolver process holding the film, started from a datafile."""
+
+    def __init__(self, datafile: Path, labels: tuple[str, ...], log_path: Path | None,
+                 timeout: float = 300.0):
+        self.evolver = Evolver(datafile, log_path=log_path, timeout=timeout,
+                               allow_warnings=EXPECTED_WARNINGS)
+        self.surface = Surface(self.evolver, labels)
+
+    def close(self) -> None:
+        self.evolver.close()
+
+
+class FilmDynamics:
+    """The film in Evolver plus what Python knows of it after the last relaxation.
+
+    Implements :class:`orchestrate.integrators.SpbSystem`.
+    """
+
+    def __init__(self, scene: Scene, session: Session):
+        self.scene = scene
+        self.session = session
+        self.law = FrictionLaw(scene.friction.exponent) if scene.friction else None
+        self.mesh: Mesh
+        self.chains: list[SpbChain] = []
+        self.contacts: list[ContactAngles] = []
+        self.relax_stats = RelaxStats()
+        self.steps_since_check = 0
+        self.carried = 0
+        self.refresh()
+
+    @property
+    def surface(self) -> Surface:
+        return self.session.surface
+
+    # -- reading the film -----------------------------------------------------------
+    def refresh(self) -> None:
+        """Export the mesh and recompute SPB chains and contact angles."""
+        self.mesh = self.surface.export()
+        self.chains = spb_chains(self.mesh)
+        self.contacts = contact_angles(self.mesh, self.chains)
+
+    def movable(self) -> tuple[np.ndarray, np.ndarray]:
+        """Mesh indices of the SPB vertices that move, and their chain positions."""
+        idx, where = [], []
+        for c, ca in enumerate(self.contacts):
+            mask = ca.chain.movable(self.mesh)
+            idx.append(ca.chain.vertices[mask])
+            where.extend((c, i) for i in np.flatnonzero(mask))
+        return (np.concatenate(idx) if idx else np.zeros(0, int)), np.array(where, int)
+
+    def spb_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Positions, velocities (in v0) and shortest edges of the moving SPB vertices."""
+        idx, where = self.movable()
+        vel = np.zeros((len(idx), 3))
+        for k, (c, i) in enumerate(where):
+            ca = self.contacts[c]
+            vel[k] = self.law.speed(ca.cos_psi[i]) * ca.normal[i]
+        return self.mesh.points[idx].copy(), vel, local_edge_length(self.mesh, idx)
+
+    # -- moving it ------------------------------------------------------------------
+    def move_spb(self, targets: np.ndarray) -> None:
+        """Move the moving SPB vertices to ``targets`` (in the plate), carry the nearby
+        free vertices along, relax, refresh."""
+        idx, _ = self.movable()
+        disp = targets - self.mesh.points[idx]
+        disp[:, 1] = 0.0  # within the plate plane
+        all_spb = np.concatenate([ch.vertices for ch in self.chains])
+        all_disp = np.zeros((len(all_spb), 3))
+        pos = {v: k for k, v in enumerate(all_spb.tolist())}
+        for v, d in zip(idx.tolist(), disp):
+            all_disp[pos[v]] = d
+        carry = carry_along(self.mesh, all_spb, all_disp, self.scene.mesh.carry_length)
+        self.carried = len(carry.index)
+        m = self.mesh
+        self.surface.set_positions(m.ids[idx], m.points[idx] + disp, axes="xz")
+        if len(carry.index):
+            self.surface.set_positions(m.ids[carry.index],
+                                       m.points[carry.index] + carry.displacement)
+        self.relax()
+
+    def relax(self, force_check: bool = False, min_sweeps: int = 1) -> RelaxStats:
+        """Relax with the SPB fixed; every ``relax.check_every`` steps (or if
+        ``force_check``) repeat sweeps until the largest change of ``cos Psi`` and of
+        any vertex position (in mean edge lengths) over one sweep is below
+        ``relax.tolerance``."""
+        r = self.scene.relax
+        self.steps_since_check += 1
+        check = force_check or self.steps_since_check >= r.check_every
+        sweeps = 0
+        for _ in range(min_sweeps):
+            self.surface.relax_sweep(r.method, r.g_steps)
+            sweeps += 1
+        self.refresh()
+        residual = math.nan
+        if check:
+            self.steps_since_check = 0
+            while True:
+                before_pts = self.mesh.points.copy()
+                before_cos = self._cos_all()
+                self.surface.relax_sweep(r.method, r.g_steps)
+                sweeps += 1
+                self.refresh()
+                residual = self._change(before_pts, before_cos)
+                if residual <= r.tolerance or sweeps >= r.max_iterations:
+                    break
+        self.relax_stats = RelaxStats(sweeps, residual)
+        return self.relax_stats
+
+    def _cos_all(self) -> np.ndarray:
+        return np.concatenate([c.cos_psi for c in self.contacts]) if self.contacts \
+            else np.zeros(0)
+
+    def _change(self, before_pts: np.ndarray, before_cos: np.ndarray) -> float:
+        if before_pts.shape != self.mesh.points.shape:
+            return math.inf
+        edges = self.mesh.edges
+        mean_edge = float(np.mean(np.linalg.norm(
+            self.mesh.points[edges[:, 1]] - self.mesh.points[edges[:, 0]], axis=1)))
+        moved = float(np.max(np.linalg.norm(self.mesh.points - before_pts, axis=1))) / mean_edge
+        now = self._cos_all()
+        dcos = float(np.max(np.abs(now - before_cos))) if now.shape == before_cos.shape \
+            and now.size else 0.0
+        return max(moved, dcos)
+
+    def remesh(self) -> RemeshCounts:
+        """Mesh maintenance (see :mod:`orchestrate.remesh`), then relax."""
+        s, m = self.surface, self.scene.mesh
+        has_plate = self.scene.plate is not None
+        if has_plate:
+            s.fix_plate(False)  # so that short SPB edges merge too
+        refined, deleted = s.remesh_edges(m.edge_min, m.edge_max)
+        if has_plate:
+            s.fix_plate(True)
+        swapped, averaged = s.smooth(average=True)
+        self.relax(force_check=True)
+        return RemeshCounts(refined, deleted, swapped, averaged)
+
+
+@dataclass
+class LoopState:
+    """Everything the loop needs to continue, saved in ``checkpoint.json``."""
+
+    step: int = 0
+    tau: float = 0.0  # time in R/v0
+    dt: float = 1e-3  # next step (R/v0)
+    phase: str = "collapse"  # then "post_pinch"
+    tau_pinch: float = math.nan
+    prev_neck: float = math.nan
+    prev_tau: float = math.nan
+    area_initial: float = math.nan
+    wall_s: float = 0.0
+    remesh_total: dict = field(default_factory=lambda: {"refined": 0, "deleted": 0,
+                                                        "swapped": 0})
+    cuts: int = 0  # ribbon cuts after the pinch
+    status: str = "running"

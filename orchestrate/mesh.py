@@ -1,0 +1,244 @@
+"""Triangle meshes of soap films, as Python sees them.
+
+A :class:`Mesh` is what a datafile's ``vertices``/``edges``/``faces`` sections hold:
+vertex positions (in ``R``), which level-set constraints and which ring each vertex
+and edge lies on, which vertices are fixed, and oriented triangles. It is built on
+the exact catenoid (:func:`catenoid_mesh`) for a new run, or read back from the
+running Evolver (:mod:`orchestrate.film`) for a checkpoint or a surgery, and is
+written into a datafile by :mod:`orchestrate.render`.
+
+Constraint names (``plate``, ``mirror_x``, ``mirror_y``, ``mirror_z``) and ring
+names (``ring_top``, ``ring_bottom``) are the ones the templates declare.
+Orientation: facet normals point away from the axis (out of the catenoid).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from orchestrate.catenoid import Catenoid
+
+#: Level-set constraints a film datafile may declare, in declaration order.
+CONSTRAINTS = ("plate", "mirror_x", "mirror_y", "mirror_z")
+#: Parametric boundaries (the rings); index 0 means "on no ring".
+RINGS = ("", "ring_top", "ring_bottom")
+#: Unit normal of each mirror plane.
+MIRROR_NORMALS = {"mirror_x": (1.0, 0.0, 0.0), "mirror_y": (0.0, 1.0, 0.0),
+                  "mirror_z": (0.0, 0.0, 1.0)}
+
+
+@dataclass
+class Mesh:
+    """Vertices, edges and oriented triangles; array indices are 0-based.
+
+    ``on[i, k]``: vertex ``i`` lies on constraint ``labels[k]``; ``ring[i]``: index
+    into :data:`RINGS`; ``param[i]``: ring angle (radians) of a ring vertex, else
+    nan; ``ids[i]``: the vertex's id in Evolver (1-based).
+    """
+
+    points: np.ndarray  # (N, 3)
+    faces: np.ndarray  # (F, 3), indices into points
+    labels: tuple[str, ...]
+    on: np.ndarray  # (N, K) bool
+    ring: np.ndarray  # (N,) int
+    param: np.ndarray  # (N,) float
+    fixed: np.ndarray  # (N,) bool
+    ids: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    edges: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), int))
+    edge_on: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), bool))
+    edge_ring: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+
+    def __post_init__(self) -> None:
+        if len(self.ids) != len(self.points):
+            self.ids = np.arange(1, len(self.points) + 1)
+        if len(self.edges) == 0 and len(self.faces):
+            self.edges = unique_edges(self.faces)
+            tag_edges(self)
+
+    @property
+    def n_vertices(self) -> int:
+        return len(self.points)
+
+    def on_constraint(self, name: str) -> np.ndarray:
+        """Boolean mask of the vertices on constraint ``name`` (all False if absent)."""
+        if name not in self.labels:
+            return np.zeros(len(self.points), bool)
+        return self.on[:, self.labels.index(name)]
+
+    def face_edges(self) -> np.ndarray:
+        """Each face as three signed 1-based edge ids (Evolver's ``faces`` format)."""
+        index = {}
+        for k, (a, b) in enumerate(self.edges):
+            index[(a, b)] = k + 1
+            index[(b, a)] = -(k + 1)
+        out = np.empty_like(self.faces)
+        for f, (a, b, c) in enumerate(self.faces):
+            out[f] = (index[(a, b)], index[(b, c)], index[(c, a)])
+        return out
+
+    def facet_areas(self) -> np.ndarray:
+        p = self.points
+        a, b, c = p[self.faces[:, 0]], p[self.faces[:, 1]], p[self.faces[:, 2]]
+        return 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+
+    def area(self) -> float:
+        """Total area of the triangles (in ``R^2``)."""
+        return float(self.facet_areas().sum())
+
+    def border_edges(self) -> np.ndarray:
+        """Edges with exactly one facet, oriented as that facet runs them: (B, 2)."""
+        return border_edges(self.faces)
+
+
+def unique_edges(faces: np.ndarray) -> np.ndarray:
+    """The undirected edges of a triangle list, each once, in first-seen order.
+
+    Each edge keeps the direction in which the first facet that has it runs it.
+    """
+    directed = np.stack([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]], axis=1)
+    directed = directed.reshape(-1, 2)
+    _, first = np.unique(np.sort(directed, axis=1), axis=0, return_index=True)
+    return directed[np.sort(first)]
+
+
+def border_edges(self) -> np.ndarray:
+        """Edges with exactly one facet, oriented as that facet runs them: (B, 2)."""
+        return border_edges(self.faces)
+
+
+def unique_edges(faces: np.ndarray) -> np.ndarray:
+    """The undirected edges of a triangle list, each once, in first-seen order."""
+    seen: dict[tuple[int, int], int] = {}
+    out = []
+    for a, b, c in faces:
+        for u, v in ((a, b), (b, c), (c, a)):
+            key = (min(u, v), max(u, v))
+            if key not in seen:
+                seen[key] = len(out)
+                out.append((u, v))
+    return np.array(out, dtype=int).reshape(-1, 2)
+
+
+def border_edges(faces: np.ndarray) -> np.ndarray:
+    """Directed edges that belong to one facet only, in that facet's running order."""
+    directed = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    key = np.sort(directed, axis=1)
+    _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    return directed[counts[inverse.ravel()] == 1]
+
+
+def tag_edges(mesh: Mesh) -> None:
+    """Give each edge on the film's border the constraints and ring of its two ends.
+
+    A border edge (one facet) whose endpoints both lie on a constraint lies on it
+    too (mirror planes and the plate face are planes); same for a ring. Interior
+    edges get no tags, even between two border vertices.
+    """
+    border = {tuple(sorted(e)) for e in border_edges(mesh.faces).tolist()}
+    is_border = np.array([tuple(sorted(e)) in border for e in mesh.edges.tolist()], bool)
+    a, b = mesh.edges[:, 0], mesh.edges[:, 1]
+    mesh.edge_on = mesh.on[a] & mesh.on[b] & is_border[:, None]
+    same_ring = (mesh.ring[a] == mesh.ring[b]) & (mesh.ring[a] > 0) & is_border
+    mesh.edge_ring = np.where(same_ring, mesh.ring[a], 0)
+
+
+@dataclass(frozen=True)
+class Domain:
+    """Which part of the catenoid is meshed, by symmetry and plate.
+
+    ``mirrors``: subset of ``{"x", "y", "z"}`` (mirror planes ``x = 0`` ...);
+    ``plate_half_thickness``: ``t/2`` if a plate ``y = 0`` of thickness ``t`` cuts the
+    film (hemicatenoid on ``y >= t/2``), else None.
+    """
+
+    mirrors: frozenset[str]
+    plate_half_thickness: float | None = None
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        """The constraints this domain needs, in :data:`CONSTRAINTS` order."""
+        need = {f"mirror_{m}" for m in self.mirrors}
+        if self.plate_half_thickness is not None:
+            need.add("plate")
+        return tuple(c for c in CONSTRAINTS if c in need)
+
+    def arc(self, radius: float) -> tuple[float, float, str, str]:
+        """The meshed arc of the circle of ``radius`` around the axis.
+
+        Returns ``(phi_lo, phi_hi, lo_side, hi_side)``: angles from ``+x`` towards
+        ``+y`` and the constraint each end lies on (``""`` for a closed circle).
+        """
+        if self.plate_half_thickness is not None:
+            phi0 = math.asin(min(1.0, self.plate_half_thickness / radius))
+            if "x" in self.mirrors:
+                return phi0, math.pi / 2, "plate", "mirror_x"
+            return phi0, math.pi - phi0, "plate", "plate"
+        if "x" in self.mirrors and "y" in self.mirrors:
+            return 0.0, math.pi / 2, "mirror_y", "mirror_x"
+        if "y" in self.mirrors:
+            return 0.0, math.pi, "mirror_y", "mirror_y"
+        if "x" in self.mirrors:
+            return -math.pi / 2, math.pi / 2, "mirror_x", "mirror_x"
+        return 0.0, 2 * math.pi, "", ""
+
+
+def catenoid_mesh(shape: Catenoid, domain: Domain, edge: float,
+                  z_grading: float = 1.0) -> Mesh:
+    """A structured triangle mesh on the exact catenoid, restricted to ``domain``.
+
+    ``edge``: target edge length (in ``R``) along the neck circle and the axis;
+    ``z_grading`` > 1 packs rows towards the neck (``z = 0``). Vertices lie on the
+    exact surface ``r = a cosh(z/a)``; where the plate cuts it, each circle starts
+    at ``y = t/2``. Ring vertices are fixed and carry their ring angle as ``param``.
+    """
+    d = shape.half_separation
+    mirror_z = "z" in domain.mirrors
+    n_half = max(2, math.ceil(d / edge))
+    half = d * np.linspace(0.0, 1.0, n_half + 1) ** z_grading
+    zs = half if mirror_z else np.concatenate([-half[::-1], half[1:]])
+    nz = len(zs) - 1
+    phi_lo, phi_hi, _, _ = domain.arc(shape.neck_radius)
+    nphi = max(2, math.ceil((phi_hi - phi_lo) * shape.neck_radius / edge))
+    closed = not domain.arc(1.0)[2]
+    ncol = nphi if closed else nphi + 1
+    labels = domain.labels
+
+    points, on, ring, param = [], [], [], []
+    for j, z in enumerate(zs):
+        ring_j = 1 if j == nz else (2 if j == 0 and not mirror_z else 0)
+        r = shape.ring_radius if ring_j else shape.radius(z)
+        lo, hi, lo_side, hi_side = domain.arc(r)
+        for i in range(ncol):
+            phi = lo + (hi - lo) * i / nphi
+            cons = set()
+            if i == 0 and lo_side:
+                cons.add(lo_side)
+            if i == nphi and hi_side:
+                cons.add(hi_side)
+            if mirror_z and j == 0:
+                cons.add("mirror_z")
+            points.append((r * math.cos(phi), r * math.sin(phi), z))
+            # A ring vertex is placed by its parameter; its constraints (where a
+            # plate or a mirror meets the ring) tag the border edges leaving it.
+            on.append([c in cons for c in labels])
+            ring.append(ring_j)
+            param.append(phi if ring_j else math.nan)
+
+    def vid(i: int, j: int) -> int:
+        return j * ncol + (i % ncol if closed else i)
+
+    faces = []
+    for j in range(nz):
+        for i in range(nphi):
+            v00, v10, v01, v11 = vid(i, j), vid(i + 1, j), vid(i, j + 1), vid(i + 1, j + 1)
+            if (i + j) % 2 == 0:  # alternate the diagonals: no preferred direction
+                faces += [(v00, v10, v11), (v00, v11, v01)]
+            else:
+                faces += [(v00, v10, v01), (v10, v11, v01)]
+    ring_arr = np.array(ring, int)
+    return Mesh(points=np.array(points, float), faces=np.array(faces, int), labels=labels,
+                on=np.array(on, bool).reshape(len(points), len(labels)), ring=ring_arr,
+                param=np.array(param, float), fixed=ring_arr > 0)

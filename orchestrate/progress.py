@@ -1,0 +1,64 @@
+"""Progress of a long run: one updating line on a terminal, periodic log lines otherwise."""
+
+from __future__ import annotations
+
+import logging
+import math
+import sys
+import time
+from typing import TextIO
+
+log = logging.getLogger("orchestrate.progress")
+
+
+class Progress:
+    """Shows step, simulated time, neck radius, min cos Psi, steps/s and an ETA.
+
+    On a terminal the line is rewritten in place at most ``refresh`` times a second;
+    elsewhere one log line every ``log_every`` seconds.
+    """
+
+    def __init__(self, name: str, stream: TextIO | None = None, refresh: float = 4.0,
+                 log_every: float = 30.0, enabled: bool = True):
+        self.name = name
+        self.stream = stream or sys.stderr
+        self.tty = enabled and hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.enabled = enabled
+        self.refresh, self.log_every = refresh, log_every
+        self._last_draw = 0.0
+        self._last_log = time.monotonic()
+        self._t0 = time.monotonic()
+        self._steps0 = 0
+        self._width = 0
+
+    def update(self, step: int, t: float, neck: float, cos_min: float, eta_s: float,
+               phase: str) -> None:
+        if not self.enabled:
+            return
+        now = time.monotonic()
+        rate = (step - self._steps0) / max(now - self._t0, 1e-9)
+        eta = "?" if not math.isfinite(eta_s) else _clock(eta_s)
+        text = (f"{self.name}: step {step} t {t:.4f} neck {neck:.4f} "
+                f"min cos(Psi) {cos_min:+.4f} {rate:.1f} steps/s {phase} ETA {eta}")
+        if self.tty and now - self._last_draw >= 1.0 / self.refresh:
+            pad = max(0, self._width - len(text))
+            self.stream.write("\r" + text + " " * pad)
+            self.stream.flush()
+            self._width = len(text)
+            self._last_draw = now
+        elif not self.tty and now - self._last_log >= self.log_every:
+            log.info(text)
+            self._last_log = now
+
+    def done(self, message: str) -> None:
+        if self.tty and self._width:
+            self.stream.write("\r" + " " * self._width + "\r")
+        if self.enabled:
+            log.info("%s: %s", self.name, message)
+
+
+def _clock(seconds: float) -> str:
+    seconds = int(max(0, seconds))
+    h, rem = divmod(seconds, 3600)
+    m, s = divmod(rem, 60)
+    return f"{h:d}:{m:02d}:{s:02d}" if h else f"{m:d}:{s:02d}"

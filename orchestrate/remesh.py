@@ -1,0 +1,89 @@
+"""Keeping the mesh fit while the SPB moves (brief section 6).
+
+Evolver's ``hessian`` moves vertices only along the surface normal, so by itself the
+mesh does not follow a moving boundary: where the film lies nearly flat on the plate
+(``Psi -> 0`` at the neck) the SPB moves *tangentially* to the film and overruns the
+vertices next to it. Two remedies, both here:
+
+* :func:`carry_along`: every free vertex within ``carry_length`` of the SPB moves
+  with the nearest SPB vertex by the fraction ``1 - distance/carry_length`` of its
+  displacement (components normal to a mirror plane it lies on removed, never
+  across a mirror). The relaxation then only corrects the normal part.
+* periodic maintenance (``evolver/film.cmd``): refine edges longer than
+  ``edge_max``, delete edges shorter than ``edge_min`` (the SPB is unfixed for that,
+  so its own short edges merge too), equiangulate, vertex-average.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from orchestrate.mesh import MIRROR_NORMALS, Mesh
+
+
+@dataclass
+class RemeshCounts:
+    """What one mesh-maintenance pass did (vertex and edge counts)."""
+
+    refined: int = 0
+    deleted: int = 0
+    swapped: int = 0
+    averaged: int = 0
+
+
+@dataclass
+class Carry:
+    """Vertices moved along with the SPB: mesh indices and their displacements (R)."""
+
+    index: np.ndarray
+    displacement: np.ndarray
+
+
+def carry_along(mesh: Mesh, spb_index: np.ndarray, spb_displacement: np.ndarray,
+                length: float) -> Carry:
+    """Displacements of the free vertices near the SPB (see the module docstring).
+
+    ``spb_index``: mesh indices of all SPB vertices (moving or not);
+    ``spb_displacement``: their displacements, (k, 3).
+    """
+    if length <= 0 or len(spb_index) == 0:
+        return Carry(np.zeros(0, int), np.zeros((0, 3)))
+    on_plate = mesh.on_constraint("plate")
+    free = np.flatnonzero(~mesh.fixed & (mesh.ring == 0) & ~on_plate)
+    tree = cKDTree(mesh.points[spb_index])
+    dist, nearest = tree.query(mesh.points[free], distance_upper_bound=length)
+    near = np.isfinite(dist)
+    index = free[near]
+    weight = 1.0 - dist[near] / length
+    disp = weight[:, None] * spb_displacement[nearest[near]]
+    for name, normal in MIRROR_NORMALS.items():
+        if name not in mesh.labels:
+            continue
+        m = np.array(normal)
+        on_it = mesh.on_constraint(name)[index]
+        disp[on_it] -= np.outer(disp[on_it] @ m, m)
+        # Never push a vertex across the mirror: it covers at most half its distance.
+        side = mesh.points[index] @ m
+        toward = -(disp @ m) * np.sign(side)
+        limit = 0.5 * np.abs(side)
+        over = ~on_it & (toward > limit)
+        disp[over] *= (limit[over] / toward[over])[:, None]
+    keep = np.linalg.norm(disp, axis=1) > 0
+    return Carry(index[keep], disp[keep])
+
+
+def edge_lengths(mesh: Mesh) -> np.ndarray:
+    p = mesh.points
+    return np.linalg.norm(p[mesh.edges[:, 1]] - p[mesh.edges[:, 0]], axis=1)
+
+
+def local_edge_length(mesh: Mesh, vertices: np.ndarray) -> np.ndarray:
+    """Shortest edge at each of ``vertices`` (R): the scale a move must stay below."""
+    lengths = edge_lengths(mesh)
+    shortest = np.full(len(mesh.points), np.inf)
+    np.minimum.at(shortest, mesh.edges[:, 0], lengths)
+    np.minimum.at(shortest, mesh.edges[:, 1], lengths)
+    return shortest[vertices]

@@ -1,0 +1,262 @@
+"""Run directories: self-describing, written atomically, never overwritten by accident.
+
+Layout of ``runs/<scene-name>/`` (or ``--out DIR``)::
+
+    scene.toml        the resolved scene (every key, defaults filled in)
+    meta.json         git commit, Evolver version, host, command, start/end time
+    film.fe           the datafile the run started from
+    evolver.log       Evolver's full transcript
+    run.log           the orchestrator's log
+    timeseries.csv    one row per step (columns: orchestrate.dynamics.COLUMNS)
+    spb.csv           SPB contours, long format: step, t, t_minus_tp, z, zeta, cos_psi
+    snapshots/        the film every so often, step_<n>.fe (Evolver datafiles)
+    snapshots.csv     index of the snapshots: step, t, t_minus_tp, phase, file
+    checkpoint.fe     the film at the last checkpoint (exact floats)
+    checkpoint.json   the loop's state at that checkpoint
+    summary.json      the outcome: status, t_pinch, ...
+
+A lock file (``run.lock``, holding the owner's pid) keeps a second run out of a
+directory in use.
+"""
+
+from __future__ import annotations
+
+import csv
+import datetime as _dt
+import json
+import math
+import os
+import platform
+import socket
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any, Iterable
+
+from orchestrate.paths import ROOT, evolver_binary
+
+
+class RunDirError(RuntimeError):
+    """The run directory cannot be used as asked."""
+
+
+def now() -> str:
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename."""
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    try:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def _jsonable(obj: Any) -> Any:
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if hasattr(obj, "item"):  # numpy scalar
+        return _jsonable(obj.item())
+    return obj
+
+
+def write_json(path: Path, obj: Any) -> None:
+    write_atomic(path, json.dumps(_jsonable(obj), indent=2, sort_keys=True) + "\n")
+
+
+def read_json(path: Path) -> Any:
+    with open(path, encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+class RunDir:
+    """One run's output directory; use as a context manager to hold its lock."""
+
+    def __init__(self, path: Path, force: bool = False, resume: bool = False):
+        self.path = Path(path)
+        self.force, self.resume = force, resume
+        self._locked = False
+
+    # -- lifetime ---------------------------------------------------------------------
+    def __enter__(self) -> "RunDir":
+        self.open()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.release()
+
+    def open(self) -> None:
+        """Create (or re-enter, with ``resume``) the directory and take its lock."""
+        p = self.path
+        try:
+            p.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise RunDirError(f"cannot create run directory {p}: {exc.strerror}") from None
+        if not os.access(p, os.W_OK):
+            raise RunDirError(f"run directory {p} is not writable")
+        self._take_lock()
+        has_output = any((p / n).exists() for n in ("timeseries.csv", "summary.json",
+                                                    "checkpoint.json"))
+        if has_output and not (self.force or self.resume):
+            self.release()
+            raise RunDirError(f"{p} already holds a run; use --resume to continue it or "
+                              "--force to start over (or --out to write elsewhere)")
+        if self.resume and not (p / "checkpoint.json").exists():
+            self.release()
+            raise RunDirError(f"nothing to resume in {p}: no checkpoint.json")
+        if self.force and not self.resume:
+            for name in ("timeseries.csv", "spb.csv", "summary.json", "checkpoint.json",
+                         "checkpoint.fe", "evolver.log", "run.log", "meta.json"):
+                (p / name).unlink(missing_ok=True)
+            snaps = p / "snapshots"
+            if snaps.is_dir():
+                for f in snaps.iterdir():
+                    f.unlink()
+
+    def _take_lock(self) -> None:
+        lock = self.path / "run.lock"
+        for _ in range(2):
+            try:
+                fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            except FileExistsError:
+                try:
+                    pid = int(lock.read_text().split()[0])
+                except (ValueError, IndexError, OSError):
+                    pid = -1
+                if pid > 0 and pid != os.getpid() and _pid_alive(pid):
+                    raise RunDirError(f"{self.path} is in use by another run (pid {pid}, "
+                                      f"lock {lock})") from None
+                lock.unlink(missing_ok=True)  # stale: its owner is gone
+                continue
+            except OSError as exc:
+                raise RunDirError(f"cannot write in {self.path}: {exc.strerror}") from None
+            with os.fdopen(fd, "w") as fh:
+                fh.write(f"{os.getpid()} {socket.gethostname()} {now()}\n")
+            self._locked = True
+            return
+        raise RunDirError(f"cannot take the lock {lock}")
+
+    def release(self) -> None:
+        if self._locked:
+            (self.path / "run.lock").unlink(missing_ok=True)
+            self._locked = False
+
+    # -- files ------------------------------------------------------------------------
+    def file(self, name: str) -> Path:
+        return self.path / name
+
+    def write_text(self, name: str, text: str) -> None:
+        write_atomic(self.path / name, text)
+
+    def write_json(self, name: str, obj: Any) -> None:
+        write_json(self.path / name, obj)
+
+    def snapshot_path(self, step: int) -> Path:
+        d = self.path / "snapshots"
+        d.mkdir(exist_ok=True)
+        return d / f"step_{step:07d}.fe"
+
+
+def meta(scene_path: Path, argv: Iterable[str] | None = None) -> dict[str, Any]:
+    """Provenance of a run: code version, Evolver version, machine, command."""
+    def git(*args: str) -> str:
+        try:
+            return subprocess.run(["git", "-C", str(ROOT), *args], capture_output=True,
+                                  text=True, timeout=10).stdout.strip()
+        except (OSError, subprocess.TimeoutExpired):
+            return ""
+
+    binary = evolver_binary()
+    version_file = binary.parent / "VERSION"
+    if version_file.exists():
+        evolver_version = version_file.read_text().strip().splitlines()[0]
+    else:
+        try:
+            out = subprocess.run([str(binary), "-V"], capture_output=True, text=True, timeout=10)
+            evolver_version = next((ln for ln in out.stdout.splitlines() if "Version" in ln), "")
+        except (OSError, subprocess.TimeoutExpired):
+            evolver_version = "unknown"
+    return {
+        "scene": str(scene_path),
+        "git_commit": git("rev-parse", "HEAD"),
+        "git_dirty": bool(git("status", "--porcelain", "--untracked-files=no")),
+        "evolver": str(binary),
+        "evolver_version": evolver_version,
+        "host": socket.gethostname(),
+        "platform": platform.platform(),
+        "python": sys.version.split()[0],
+        "command": " ".join(argv if argv is not None else sys.argv),
+        "start": now(),
+    }
+
+
+class CsvLog:
+    """A CSV file appended row by row (flushed every ``flush_every`` rows)."""
+
+    def __init__(self, path: Path, columns: list[str], flush_every: int = 50,
+                 keep_until_step: int | None = None):
+        self.path, self.columns = path, columns
+        self.flush_every = flush_every
+        if keep_until_step is not None and path.exists():
+            truncate_csv(path, keep_until_step)
+            self._fh = open(path, "a", newline="", encoding="utf-8")
+        else:
+            self._fh = open(path, "w", newline="", encoding="utf-8")
+            self._fh.write(",".join(columns) + "\n")
+        self._writer = csv.writer(self._fh)
+        self._pending = 0
+
+    def write(self, row: dict[str, Any]) -> None:
+        self._writer.writerow([_fmt(row.get(c)) for c in self.columns])
+        self._pending += 1
+        if self._pending >= self.flush_every:
+            self.flush()
+
+    def flush(self) -> None:
+        self._fh.flush()
+        self._pending = 0
+
+    def close(self) -> None:
+        if not self._fh.closed:
+            self._fh.close()
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return "" if math.isnan(v) else repr(v)
+    return str(v)
+
+
+def truncate_csv(path: Path, last_step: int) -> None:
+    """Keep the header and the rows whose ``step`` is at most ``last_step``."""
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        return
+    head, body = rows[0], rows[1:]
+    k = head.index("step")
+    kept = [r for r in body if r and r[k] != "" and int(r[k]) <= last_step]
+    text = ",".join(head) + "\n" + "".join(",".join(r) + "\n" for r in kept)
+    write_atomic(path, text)

@@ -1,0 +1,128 @@
+"""Surface Plateau borders: the curves where the film meets the plate face.
+
+An SPB is a chain of border edges on constraint ``plate``, ordered in the direction
+the film's facets run them (their induced orientation). With facet normals pointing
+out of the catenoid and the plate normal ``e_y`` pointing into the film, the
+in-plane normal ``N = e_y x T`` (``T`` the unit tangent in that order) points from
+the SPB towards the side where the film leans when ``cos Psi > 0``: the direction in
+which a film at ``Psi < pi/2`` pulls it. Frame: the plate face is ``y = t/2``; all
+vectors are in the lab frame, lengths in ``R``.
+
+At a chain end on a mirror plane the SPB continues into its mirror image, so its
+tangent there is the mirror's normal and its in-plane normal lies in the mirror:
+the end vertex slides on the mirror. Ends on a ring are fixed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from orchestrate.mesh import MIRROR_NORMALS, Mesh
+
+PLATE_NORMAL = np.array([0.0, 1.0, 0.0])
+
+
+class SpbError(RuntimeError):
+    """The plate-edge graph is not a set of simple chains."""
+
+
+@dataclass
+class SpbChain:
+    """One SPB: mesh vertex indices in order; ``mirror_start``/``mirror_end`` name the
+    mirror constraint an end lies on (``""`` if none)."""
+
+    vertices: np.ndarray
+    mirror_start: str = ""
+    mirror_end: str = ""
+
+    def movable(self, mesh: Mesh) -> np.ndarray:
+        """Mask over ``vertices``: True where the SPB may move (not on a ring)."""
+        return mesh.ring[self.vertices] == 0
+
+
+def spb_chains(mesh: Mesh) -> list[SpbChain]:
+    """All SPB chains of ``mesh``, each a path of border edges on the plate.
+
+    Raises :class:`SpbError` if a plate vertex has two outgoing (or incoming) SPB
+    edges or the edges close into a loop: an SPB that is not a simple curve.
+    """
+    if "plate" not in mesh.labels:
+        return []
+    k = mesh.labels.index("plate")
+    border = mesh.border_edges()
+    lookup = {(min(a, b), max(a, b)): e for e, (a, b) in enumerate(mesh.edges.tolist())}
+    nxt: dict[int, int] = {}
+    prv: dict[int, int] = {}
+    for a, b in border.tolist():
+        e = lookup[(min(a, b), max(a, b))]
+        if not mesh.edge_on[e, k]:
+            continue
+        if a in nxt or b in prv:
+            raise SpbError(f"SPB branches at vertex id {mesh.ids[a if a in nxt else b]}")
+        nxt[a] = b
+        prv[b] = a
+    starts = [a for a in nxt if a not in prv]
+    chains = []
+    used: set[int] = set()
+    for s in starts:
+        path = [s]
+        while path[-1] in nxt:
+            path.append(nxt[path[-1]])
+            if len(path) > len(mesh.points):
+                raise SpbError("SPB edges form a loop")
+        used.update(path)
+        chains.append(SpbChain(np.array(path, int), _mirror_of(mesh, path[0]),
+                               _mirror_of(mesh, path[-1])))
+    if len(used) < len(set(nxt) | set(prv)):
+        raise SpbError("SPB edges form a closed loop with no end")
+    return chains
+
+
+def _mirror_of(mesh: Mesh, v: int) -> str:
+    if mesh.ring[v]:
+        return ""
+    for name in MIRROR_NORMALS:
+        if name in mesh.labels and mesh.on[v, mesh.labels.index(name)]:
+            return name
+    return ""
+
+
+def tangents(points: np.ndarray, chain: SpbChain) -> np.ndarray:
+    """Unit tangents along the chain, in its order, in the plate plane.
+
+    Interior vertices: the bisector of the two adjacent edge directions (exact for
+    a circle whatever the spacing). Ends: the mirror normal on a mirror, else the
+    end edge's direction.
+    """
+    p = points[chain.vertices].copy()
+    p[:, 1] = 0.0  # project onto the plate plane
+    e = np.diff(p, axis=0)
+    e /= np.linalg.norm(e, axis=1)[:, None]
+    t = np.empty_like(p)
+    t[1:-1] = e[:-1] + e[1:]
+    t[0], t[-1] = e[0], e[-1]
+    for idx, mirror in ((0, chain.mirror_start), (-1, chain.mirror_end)):
+        if mirror:
+            m = np.array(MIRROR_NORMALS[mirror])
+            t[idx] = m * np.sign(t[idx] @ m or 1.0)
+    return t / np.linalg.norm(t, axis=1)[:, None]
+
+
+def in_plane_normals(t: np.ndarray) -> np.ndarray:
+    """``N = e_y x T``: unit normals in the plate plane (see the module docstring)."""
+    n = np.cross(PLATE_NORMAL, t)
+    return n / np.linalg.norm(n, axis=1)[:, None]
+
+
+def dual_lengths(points: np.ndarray, chain: SpbChain) -> np.ndarray:
+    """Each vertex's share of SPB length: half of each adjacent edge (in ``R``).
+
+    At a mirror end this is the stored half only; the mirror image holds the rest.
+    """
+    seg = np.linalg.norm(np.diff(points[chain.vertices], axis=0), axis=1)
+    share = np.zeros(len(chain.vertices))
+    share[:-1] += 0.5 * seg
+    share[1:] += 0.5 * seg
+    return share
