@@ -1,0 +1,23 @@
+"""Analysis of run directories: measures, the paper's figures, Table 1.
+
+Data flow is one way: ``runs/<scene>/`` (written by ``orchestrate``) -> ``analysis``;
+this package never imports ``orchestrate``. Units throughout: lengths in ``R``, times
+in ``R/v0`` (column ``tau`` = t - t_p), speeds in ``v0``, angles in degrees.
+
+Modules:
+    load       :func:`load_run` -> :class:`Run` (summary, scene, timeseries, spb, snapshots)
+    snapshot   read an Evolver datafile (mesh, constraints per vertex)
+    geometry   the whole hemicatenoid from the stored quarter; the z = 0 cross-section
+    contour    SPB contours frame by frame; arc length; "near the ring"
+    metrics    r_n, neck speed (local-polynomial derivative), ring angle, axisymmetric area
+    martini    the Martini-glass angle theta* and its error bar
+    overlay    experimental neck radius, rescaled for Fig 8
+    units      reference constants (a_c, R/v0 of the experiments)
+    figures    fig6, fig7, fig8, table1, sheet, movie
+
+Command line: ``python -m analysis --help``.
+"""
+
+from analysis.load import Run, RunError, load_run
+
+__all__ = ["Run", "RunError", "load_run"]

@@ -3,9 +3,11 @@
 // Usage: read "evolver/film.cmd" after loading the datafile, then call:
 //   stretch_film(f)         scale z of every vertex and of the rings by f (zring *= f);
 //                           ring vertices follow their boundary parametrisation
-//   remesh_edges(emin,emax) refine edges longer than emax, then delete edges shorter
-//                           than emin (edges between two fixed vertices are kept);
-//                           prints "@EDGES <refined> <deleted>" (vertex counts)
+//   remesh_edges(emin,emax,q) refine edges longer than emax, then delete edges
+//                           shorter than emin or shorter than q times the longest
+//                           edge of their facets (needles); edges between two fixed
+//                           vertices are kept. Prints "@EDGES <added> <removed>"
+//                           (vertex counts)
 //   smooth_film(a)          equiangulate, then vertex-average the free vertices once
 //                           if a = 1; prints "@SMOOTH <swapped> <averaged>"
 // Lengths in units of the ring radius R.
@@ -16,13 +18,14 @@ procedure stretch_film(real fac) {
   recalc
 }
 
-procedure remesh_edges(real emin, real emax) {
+procedure remesh_edges(real emin, real emax, real needle) {
   local nv0;
   local nv1;
   nv0 := vertex_count;
   refine edge where length > emax;
   nv1 := vertex_count;
   delete edge where length < emin;
+  delete edge ee where ee.length < needle*max(ee.facet ff, max(ff.edge, length));
   printf "@EDGES %d %d\n", nv1 - nv0, nv1 - vertex_count
 }
 

@@ -104,7 +104,7 @@ def _run(scene, args) -> int:
         info["end"] = now()
         rd.write_json("meta.json", info)
         print(f"{scene.name}: {summary['status']} -> {rd.path}", file=sys.stderr)
-        return 0 if summary["status"] in ("ok", "settled") else 1
+        return 0 if summary["status"].startswith(("ok", "settled", "stopped")) else 1
     except KeyboardInterrupt:
         print(f"\ninterrupted; partial outputs kept in {rd.path} (resume with --resume)",
               file=sys.stderr)

@@ -24,7 +24,7 @@ from orchestrate.pinch import cut_at_neck, zip_ribbon
 from orchestrate.progress import Progress
 from orchestrate.remesh import RemeshCounts
 from orchestrate.render import render_scene, scene_domain
-from orchestrate.rundir import CsvLog, RunDir, now, read_json, write_json
+from orchestrate.rundir import CsvLog, RunDir, fill_since_pinch, now, read_json, write_json
 from orchestrate.scene import Scene
 
 log = logging.getLogger(__name__)
@@ -32,7 +32,7 @@ log = logging.getLogger(__name__)
 COLUMNS = ["step", "t", "t_minus_tp", "dt", "phase", "area_norm", "area_axisym_norm",
            "neck_radius", "neck_speed", "theta_ring_deg", "cos_psi_min", "cos_psi_max",
            "spb_length", "vertices", "facets", "relax_iterations", "relax_residual",
-           "refined", "deleted", "swapped", "carried", "rejected", "area_change",
+           "refined", "deleted", "swapped", "carried", "clamped", "rejected", "area_change",
            "area_change_predicted", "wall_s"]
 SPB_COLUMNS = ["step", "t", "t_minus_tp", "chain", "z", "zeta", "cos_psi"]
 SNAPSHOT_COLUMNS = ["step", "t", "t_minus_tp", "phase", "file"]
@@ -140,7 +140,8 @@ class Collapse:
             "relax_iterations": f.relax_stats.iterations,
             "relax_residual": f.relax_stats.residual,
             "refined": counts.refined, "deleted": counts.deleted, "swapped": counts.swapped,
-            "carried": f.carried, "rejected": result.rejected if result else 0,
+            "carried": f.carried, "clamped": f.clamped,
+            "rejected": result.rejected if result else 0,
             "area_change": area_change, "area_change_predicted": predicted,
             "wall_s": s.wall_s,
         }
@@ -217,6 +218,9 @@ class Collapse:
             s.wall_s = wall_offset + time.monotonic() - wall0
             for log_ in (series, spb, snaps):
                 log_.close()
+            if math.isfinite(s.tau_pinch):
+                for name in ("timeseries.csv", "spb.csv", "snapshots.csv"):
+                    fill_since_pinch(self.rd.file(name), s.tau_pinch * self.unit)
             summary = self.summary()
             self.rd.write_json("summary.json", summary)
             self.close()
@@ -285,10 +289,11 @@ class Collapse:
             s.status = "ok"
         elif max(abs(row["cos_psi_min"]), abs(row["cos_psi_max"])) < st.settled_cos_psi:
             s.status = "ok" if s.phase == "post_pinch" else "settled"
-        elif s.tau >= st.t_max:
-            s.status = f"t_max = {st.t_max} R/v0 reached without pinch"
+        elif s.tau >= st.t_max * (1 - 1e-12):
+            s.status = f"stopped at t_max = {st.t_max} R/v0" + ("" if s.phase != "collapse"
+                                                              else " (no pinch)")
         elif s.step >= st.max_steps:
-            s.status = f"max_steps = {st.max_steps} reached"
+            s.status = f"stopped at max_steps = {st.max_steps}"
 
     def pinch(self, neck: float) -> None:
         """Record ``t_p`` (linear interpolation to the cutoff), cut the film, go on."""
@@ -311,24 +316,32 @@ class Collapse:
             s.status = "ok"
 
     def zip_if_needed(self) -> None:
-        """After the pinch, wherever the SPB comes within ``pinch_radius`` of its
-        mirror image (``x = 0``), the flat ribbon of film between them separates too:
-        cut it (:func:`orchestrate.pinch.zip_ribbon`) and reload."""
+        """After the pinch, wherever the SPB runs within ``pinch_radius`` of its mirror
+        image (``x = 0``) above its end, the flat ribbon of film between them separates
+        too: cut it (:func:`orchestrate.pinch.zip_ribbon`) and reload.
+
+        "Runs along the mirror": the SPB vertex is closer to ``x = 0`` than it is above
+        the SPB end (the contour there is steeper than 45 degrees). Near the end the SPB
+        meets its mirror image at a right angle; that is no ribbon and is left alone.
+        """
         r = self.scene.stop.pinch_radius
+        mesh = self.film.mesh
         for ch in self.film.chains:
             if ch.mirror_end != "mirror_x":
                 continue
-            x = np.abs(self.film.mesh.points[ch.vertices[:-1], 0])
-            close = np.flatnonzero((x < r) & (self.film.mesh.ring[ch.vertices[:-1]] == 0))
+            p = mesh.points[ch.vertices[:-1]]
+            x, rise = np.abs(p[:, 0]), p[:, 2] - mesh.points[ch.vertices[-1], 2]
+            close = np.flatnonzero((x < r) & (rise > x) & (mesh.ring[ch.vertices[:-1]] == 0))
+            close = close[close > 0]  # never cut at the ring foot
             if close.size == 0:
                 continue
             reach = int(close.min())
-            cut = zip_ribbon(self.film.mesh, ch.vertices, reach,
+            cut = zip_ribbon(mesh, ch.vertices, reach,
                              self.scene.plate.thickness / 2, width=r)
             zring = self.session.surface.scalar("zring")
             self.state.cuts += 1
             log.info("zip at step %d: SPB within %g of x = 0 at z = %.4f", self.state.step, r,
-                     float(self.film.mesh.points[ch.vertices[reach], 2]))
+                     float(mesh.points[ch.vertices[reach], 2]))
             self.rd.write_text("zipped.fe", render_scene(
                 self.scene, cut, zring=zring,
                 start=f"the film after cut {self.state.cuts} at step {self.state.step}"))

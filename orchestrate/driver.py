@@ -140,7 +140,7 @@ class Evolver:
 
     # -- process lifetime ---------------------------------------------------------
     def _start(self) -> None:
-        self._transcript(f"### start {self.binary} {self.datafile}\n")
+        self._transcript(f"### start {self.binary} {self.datafile}\n", flush=True)
         # Own session: a Ctrl-C in the terminal reaches Python only; Python kills us.
         self.proc = subprocess.Popen(
             [str(self.binary), "-p1", str(self.datafile)],
@@ -160,6 +160,21 @@ class Evolver:
     @property
     def pid(self) -> int | None:
         return self.proc.pid if self.proc else None
+
+    def cpu_seconds(self) -> float:
+        """CPU time used by the Evolver process so far, in seconds (nanosecond
+        resolution from /proc/<pid>/schedstat, else clock ticks from /proc/<pid>/stat)."""
+        if not self.alive():
+            return float("nan")
+        try:
+            return int(Path(f"/proc/{self.pid}/schedstat").read_text().split()[0]) * 1e-9
+        except (OSError, IndexError, ValueError):
+            pass
+        try:
+            fields = Path(f"/proc/{self.pid}/stat").read_text().rsplit(")", 1)[1].split()
+            return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+        except (OSError, IndexError, ValueError):
+            return float("nan")
 
     def alive(self) -> bool:
         return self.proc is not None and self.proc.poll() is None
@@ -189,7 +204,7 @@ class Evolver:
         except Exception:
             pass
         _live.discard(self)
-        self._transcript(f"### killed/closed pid {proc.pid}\n")
+        self._transcript(f"### killed/closed pid {proc.pid}\n", flush=True)
 
     def close(self) -> None:
         """Ask Evolver to quit; kill it if it does not within 5 s."""
@@ -213,16 +228,19 @@ class Evolver:
         self.close()
 
     # -- talking --------------------------------------------------------------------
-    def _transcript(self, text: str) -> None:
+    def _transcript(self, text: str, flush: bool = False) -> None:
         if self._log:
             self._log.write(text)
-            self._log.flush()
+            if flush:
+                self._log.flush()
 
-    def run(self, commands: str, timeout: float | None = None, what: str = "") -> str:
+    def run(self, commands: str, timeout: float | None = None, what: str = "",
+            allow: Iterable[str] = ()) -> str:
         """Send ``commands`` (lines shorter than :data:`MAX_LINE`), wait for the marker.
 
         Returns Evolver's output for the batch with prompts removed. Raises
-        :class:`EvolverError` if any output line is an error or an unexpected warning.
+        :class:`EvolverError` if any output line is an error or a warning not matched
+        by ``allow_warnings`` or by this call's ``allow`` (regexes).
         """
         if not self.alive():
             raise EvolverDied("Evolver is not running", command=commands, datafile=self.datafile)
@@ -246,10 +264,14 @@ class Evolver:
                               command=commands, tail=_tail(out), datafile=self.datafile) from None
         out = self._read_until(marker, commands, timeout if timeout is not None else self.timeout)
         text = out.replace("Enter command: ", "").replace("more> ", "")
-        problems = [ln for ln in text.splitlines() if _PROBLEM.search(ln)
-                    and not any(p.search(ln) for p in self.allow_warnings)]
+        problems = []
+        if "ERROR" in text or "WARNING" in text or "rror" in text or "Cannot" in text:
+            allowed = self.allow_warnings + [re.compile(p) for p in allow]
+            problems = [ln for ln in text.splitlines() if _PROBLEM.search(ln)
+                        and not ("WARNING" in ln and any(p.search(ln) for p in allowed))]
         if problems:
-            raise EvolverError(f"Evolver reported: {problems[0].strip()}", command=commands,
+            headline = next((p for p in problems if "ERROR" in p), problems[0]).strip()
+            raise EvolverError(f"Evolver reported: {headline}", command=commands,
                                tail=_tail(text), datafile=self.datafile, problems=problems)
         return text
 
@@ -257,13 +279,17 @@ class Evolver:
         deadline = time.monotonic() + timeout
         assert self.proc and self.proc.stdout
         fd = self.proc.stdout.fileno()
+        searched = 0  # the marker cannot start before this offset
         while True:
-            idx = self._buffer.find(marker)
+            idx = self._buffer.find(marker, searched)
             if idx >= 0:
                 out = self._buffer[:idx]
                 rest = self._buffer[idx + len(marker):]
                 self._buffer = rest[1:] if rest.startswith("\n") else rest
+                if self._log:
+                    self._log.flush()
                 return out
+            searched = max(0, len(self._buffer) - len(marker))
             left = deadline - time.monotonic()
             if left <= 0:
                 tail = _tail(self._buffer)

@@ -24,7 +24,7 @@ import numpy as np
 from orchestrate.contact import ContactAngles, contact_angles
 from orchestrate.driver import Evolver
 from orchestrate.friction import FrictionLaw
-from orchestrate.mesh import Mesh
+from orchestrate.mesh import MIRROR_NORMALS, Mesh
 from orchestrate.remesh import RemeshCounts, carry_along, local_edge_length
 from orchestrate.scene import Scene
 from orchestrate.spb import SpbChain, spb_chains
@@ -37,6 +37,7 @@ log = logging.getLogger(__name__)
 class RelaxStats:
     iterations: int = 0
     residual: float = math.nan
+    indefinite: int = 0  # sweeps where the Hessian was not positive definite
 
 
 class Session:
@@ -68,6 +69,7 @@ class FilmDynamics:
         self.relax_stats = RelaxStats()
         self.steps_since_check = 0
         self.carried = 0
+        self.clamped = 0  # SPB moves cut short so as not to cross a mirror plane
         self.refresh()
 
     @property
@@ -106,6 +108,7 @@ class FilmDynamics:
         idx, _ = self.movable()
         disp = targets - self.mesh.points[idx]
         disp[:, 1] = 0.0  # within the plate plane
+        self.clamped = _keep_off_mirrors(self.mesh, idx, disp)
         all_spb = np.concatenate([ch.vertices for ch in self.chains])
         all_disp = np.zeros((len(all_spb), 3))
         pos = {v: k for k, v in enumerate(all_spb.tolist())}
@@ -120,17 +123,18 @@ class FilmDynamics:
                                        m.points[carry.index] + carry.displacement)
         self.relax()
 
-    def relax(self, force_check: bool = False, min_sweeps: int = 1) -> RelaxStats:
+    def relax(self, force_check: bool = False, min_sweeps: int = 1,
+              counts_as_step: bool = True) -> RelaxStats:
         """Relax with the SPB fixed; every ``relax.check_every`` steps (or if
         ``force_check``) repeat sweeps until the largest change of ``cos Psi`` and of
         any vertex position (in mean edge lengths) over one sweep is below
         ``relax.tolerance``."""
         r = self.scene.relax
-        self.steps_since_check += 1
+        self.steps_since_check += int(counts_as_step)
         check = force_check or self.steps_since_check >= r.check_every
-        sweeps = 0
+        sweeps = indefinite = 0
         for _ in range(min_sweeps):
-            self.surface.relax_sweep(r.method, r.g_steps)
+            indefinite += self.surface.relax_sweep(r.method, r.g_steps)
             sweeps += 1
         self.refresh()
         residual = math.nan
@@ -139,13 +143,13 @@ class FilmDynamics:
             while True:
                 before_pts = self.mesh.points.copy()
                 before_cos = self._cos_all()
-                self.surface.relax_sweep(r.method, r.g_steps)
+                indefinite += self.surface.relax_sweep(r.method, r.g_steps)
                 sweeps += 1
                 self.refresh()
                 residual = self._change(before_pts, before_cos)
                 if residual <= r.tolerance or sweeps >= r.max_iterations:
                     break
-        self.relax_stats = RelaxStats(sweeps, residual)
+        self.relax_stats = RelaxStats(sweeps, residual, indefinite)
         return self.relax_stats
 
     def _cos_all(self) -> np.ndarray:
@@ -170,12 +174,32 @@ class FilmDynamics:
         has_plate = self.scene.plate is not None
         if has_plate:
             s.fix_plate(False)  # so that short SPB edges merge too
-        refined, deleted = s.remesh_edges(m.edge_min, m.edge_max)
+        refined, deleted = s.remesh_edges(m.edge_min, m.edge_max, m.needle)
         if has_plate:
             s.fix_plate(True)
         swapped, averaged = s.smooth(average=True)
-        self.relax(force_check=True)
+        sweeps = self.relax_stats.iterations
+        self.relax(counts_as_step=False)
+        self.relax_stats.iterations += sweeps
         return RemeshCounts(refined, deleted, swapped, averaged)
+
+
+def _keep_off_mirrors(mesh: Mesh, idx: np.ndarray, disp: np.ndarray) -> int:
+    """Shorten SPB moves that would take a vertex more than half way to a mirror plane it
+    is not on (it would cross it within two steps); returns how many were shortened."""
+    count = 0
+    for name, normal in MIRROR_NORMALS.items():
+        if name not in mesh.labels:
+            continue
+        m = np.array(normal)
+        off = ~mesh.on_constraint(name)[idx]
+        side = mesh.points[idx] @ m
+        toward = -(disp @ m) * np.sign(side)
+        over = off & (toward > 0.5 * np.abs(side))
+        if over.any():
+            disp[over] *= (0.5 * np.abs(side[over]) / toward[over])[:, None]
+            count += int(over.sum())
+    return count
 
 
 @dataclass

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from orchestrate.mesh import Mesh, unique_edges
+from orchestrate.mesh import Mesh, edge_index, unique_edges
 
 
 class ExportError(ValueError):
@@ -73,14 +73,12 @@ def parse_export(text: str, labels: tuple[str, ...]) -> Mesh:
     if bvals.size != nb * bcol:
         raise ExportError(f"expected {nb} border-edge lines of {bcol} numbers, got {bvals.size}")
     bvals = bvals.reshape(nb, bcol)
-    lookup = {(min(a, b), max(a, b)): k for k, (a, b) in enumerate(mesh.edges.tolist())}
+    k = edge_index(mesh, index[bvals[:, :2]])
+    if (k < 0).any():
+        tail, head = bvals[np.flatnonzero(k < 0)[0], :2]
+        raise ExportError(f"border edge {tail}-{head} is not an edge of any facet")
     mesh.edge_on = np.zeros((len(mesh.edges), len(labels)), bool)
     mesh.edge_ring = np.zeros(len(mesh.edges), int)
-    for tail, head, ring_k, *flags in bvals.tolist():
-        a, b = index[tail], index[head]
-        k = lookup.get((min(a, b), max(a, b)))
-        if k is None:
-            raise ExportError(f"border edge {tail}-{head} is not an edge of any facet")
-        mesh.edge_ring[k] = ring_k
-        mesh.edge_on[k] = flags
+    mesh.edge_ring[k] = bvals[:, 2]
+    mesh.edge_on[k] = bvals[:, 3:].astype(bool)
     return mesh

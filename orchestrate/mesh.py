@@ -93,6 +93,12 @@ class Mesh:
         return border_edges(self.faces)
 
 
+def edge_keys(pairs: np.ndarray, n: int) -> np.ndarray:
+    """One int64 per undirected vertex pair (``min * n + max``), for fast lookups."""
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    return np.minimum(pairs[:, 0], pairs[:, 1]) * n + np.maximum(pairs[:, 0], pairs[:, 1])
+
+
 def unique_edges(faces: np.ndarray) -> np.ndarray:
     """The undirected edges of a triangle list, each once, in first-seen order.
 
@@ -100,34 +106,30 @@ def unique_edges(faces: np.ndarray) -> np.ndarray:
     """
     directed = np.stack([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]], axis=1)
     directed = directed.reshape(-1, 2)
-    _, first = np.unique(np.sort(directed, axis=1), axis=0, return_index=True)
+    n = int(faces.max()) + 1 if faces.size else 1
+    _, first = np.unique(edge_keys(directed, n), return_index=True)
     return directed[np.sort(first)]
-
-
-def border_edges(self) -> np.ndarray:
-        """Edges with exactly one facet, oriented as that facet runs them: (B, 2)."""
-        return border_edges(self.faces)
-
-
-def unique_edges(faces: np.ndarray) -> np.ndarray:
-    """The undirected edges of a triangle list, each once, in first-seen order."""
-    seen: dict[tuple[int, int], int] = {}
-    out = []
-    for a, b, c in faces:
-        for u, v in ((a, b), (b, c), (c, a)):
-            key = (min(u, v), max(u, v))
-            if key not in seen:
-                seen[key] = len(out)
-                out.append((u, v))
-    return np.array(out, dtype=int).reshape(-1, 2)
 
 
 def border_edges(faces: np.ndarray) -> np.ndarray:
     """Directed edges that belong to one facet only, in that facet's running order."""
     directed = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
-    key = np.sort(directed, axis=1)
-    _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-    return directed[counts[inverse.ravel()] == 1]
+    n = int(faces.max()) + 1 if faces.size else 1
+    _, inverse, counts = np.unique(edge_keys(directed, n), return_inverse=True,
+                                   return_counts=True)
+    return directed[counts[inverse] == 1]
+
+
+def edge_index(mesh: "Mesh", pairs: np.ndarray) -> np.ndarray:
+    """Index into ``mesh.edges`` of each vertex pair (-1 where there is no such edge)."""
+    n = len(mesh.points)
+    keys = edge_keys(mesh.edges, n)
+    order = np.argsort(keys)
+    sorted_keys = keys[order]
+    want = edge_keys(pairs, n)
+    pos = np.clip(np.searchsorted(sorted_keys, want), 0, max(len(keys) - 1, 0))
+    found = sorted_keys[pos] == want if len(keys) else np.zeros(len(want), bool)
+    return np.where(found, order[pos], -1)
 
 
 def tag_edges(mesh: Mesh) -> None:
@@ -137,8 +139,9 @@ def tag_edges(mesh: Mesh) -> None:
     too (mirror planes and the plate face are planes); same for a ring. Interior
     edges get no tags, even between two border vertices.
     """
-    border = {tuple(sorted(e)) for e in border_edges(mesh.faces).tolist()}
-    is_border = np.array([tuple(sorted(e)) in border for e in mesh.edges.tolist()], bool)
+    is_border = np.zeros(len(mesh.edges), bool)
+    k = edge_index(mesh, border_edges(mesh.faces))
+    is_border[k[k >= 0]] = True
     a, b = mesh.edges[:, 0], mesh.edges[:, 1]
     mesh.edge_on = mesh.on[a] & mesh.on[b] & is_border[:, None]
     same_ring = (mesh.ring[a] == mesh.ring[b]) & (mesh.ring[a] > 0) & is_border

@@ -250,13 +250,43 @@ def _fmt(v: Any) -> str:
 
 
 def truncate_csv(path: Path, last_step: int) -> None:
-    """Keep the header and the rows whose ``step`` is at most ``last_step``."""
+    """Keep the header and the rows up to ``step == last_step``.
+
+    Stops at the first row that is not whole (a run killed mid-write leaves a cut
+    line), whose step goes backwards, or that is past ``last_step``.
+    """
     with open(path, newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
     if not rows:
         return
     head, body = rows[0], rows[1:]
     k = head.index("step")
-    kept = [r for r in body if r and r[k] != "" and int(r[k]) <= last_step]
+    kept, previous = [], -1
+    for r in body:
+        try:
+            step = int(r[k])
+        except (ValueError, IndexError):
+            break
+        if len(r) != len(head) or step < previous or step > last_step:
+            break
+        kept.append(r)
+        previous = step
     text = ",".join(head) + "\n" + "".join(",".join(r) + "\n" for r in kept)
     write_atomic(path, text)
+
+
+def fill_since_pinch(path: Path, t_pinch: float) -> None:
+    """Set the column ``t_minus_tp = t - t_pinch`` on every row of a CSV with a ``t``
+    column (rows written before the pinch was known have it empty)."""
+    if not path.exists():
+        return
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        return
+    head = rows[0]
+    kt, kp = head.index("t"), head.index("t_minus_tp")
+    for r in rows[1:]:
+        if r and r[kt] != "":
+            r[kp] = repr(float(r[kt]) - t_pinch)
+    write_atomic(path, "".join(",".join(r) + "\n" for r in rows))

@@ -112,7 +112,9 @@ class MeshSpec:
                           lambda g: 1 <= g <= 4)
     carry_length: float = _f(0.1, "a number >= 0 (R): free vertices this close to the SPB "
                                   "move with it", _nonneg)
-    remesh_every: int = _f(10, "an integer >= 0 (steps between mesh maintenance; 0 = never)",
+    needle: float = _f(0.2, "a number in [0, 0.5): delete edges shorter than this fraction "
+                            "of the longest edge of their facets", lambda q: 0 <= q < 0.5)
+    remesh_every: int = _f(5, "an integer >= 0 (steps between mesh maintenance; 0 = never)",
                            lambda k: k >= 0)
 
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from orchestrate.mesh import MIRROR_NORMALS, Mesh
+from orchestrate.mesh import MIRROR_NORMALS, Mesh, edge_index
 
 PLATE_NORMAL = np.array([0.0, 1.0, 0.0])
 
@@ -52,13 +52,10 @@ def spb_chains(mesh: Mesh) -> list[SpbChain]:
         return []
     k = mesh.labels.index("plate")
     border = mesh.border_edges()
-    lookup = {(min(a, b), max(a, b)): e for e, (a, b) in enumerate(mesh.edges.tolist())}
+    on_plate = mesh.edge_on[edge_index(mesh, border), k]
     nxt: dict[int, int] = {}
     prv: dict[int, int] = {}
-    for a, b in border.tolist():
-        e = lookup[(min(a, b), max(a, b))]
-        if not mesh.edge_on[e, k]:
-            continue
+    for a, b in border[on_plate].tolist():
         if a in nxt or b in prv:
             raise SpbError(f"SPB branches at vertex id {mesh.ids[a if a in nxt else b]}")
         nxt[a] = b

@@ -18,10 +18,10 @@ from orchestrate.film import parse_export
 from orchestrate.mesh import Mesh
 from orchestrate.paths import command_file
 
-#: Warnings Evolver prints during normal work that do not mean failure.
-EXPECTED_WARNINGS = (
-    r"WARNING 1041",  # "Hessian not positive definite" style notices during seek
-)
+#: Warnings Evolver prints during normal work that do not mean failure (none so far:
+#: everything else raises). "Hessian not positive definite" is handled per sweep.
+EXPECTED_WARNINGS: tuple[str, ...] = ()
+INDEFINITE = r"WARNING 1825"  # Hessian not positive definite
 
 RELAX_COMMANDS = {
     "hessian": "hessian",
@@ -59,23 +59,39 @@ class Surface:
         return self.scalar("total_area")
 
     # -- relaxation -----------------------------------------------------------------
-    def relax_sweep(self, method: str, g_steps: int = 20) -> None:
-        """One relaxation sweep with the fixed vertices held (see :data:`RELAX_COMMANDS`)."""
+    def relax_sweep(self, method: str, g_steps: int = 20) -> bool:
+        """One relaxation sweep with the fixed vertices held (see :data:`RELAX_COMMANDS`).
+
+        Returns True if Evolver found the Hessian not positive definite (the film is
+        unstable, or far from equilibrium, for normal motions); the sweep still ran.
+        """
         want_conj = method == "cg"
         if want_conj != self._conj:
             self.ev.run("conj_grad on" if want_conj else "conj_grad off")
             self._conj = want_conj
-        self.ev.run("quiet on; " + RELAX_COMMANDS[method].format(g_steps=g_steps) + "; quiet off")
+        out = self.ev.run("quiet on; " + RELAX_COMMANDS[method].format(g_steps=g_steps) +
+                          "; quiet off", allow=[INDEFINITE])
+        return "WARNING 1825" in out
 
     def lowest_eigenvalue(self) -> float:
-        """Lowest eigenvalue of the area Hessian (normal motions, 'ritz' iteration)."""
-        out = self.ev.run("quiet on; ritz(-1, 1); quiet off; "
+        """Lowest eigenvalue of the area Hessian for normal motions, with Evolver's
+        linear metric (so it approximates the smooth Jacobi operator's, in 1/R^2)."""
+        out = self.ev.run("linear_metric on; quiet on; ritz(-1, 2); quiet off; linear_metric off; "
                           'printf "@EIG %.17g\\n", last_eigenvalue')
         m = re.search(r"@EIG (\S+)", out)
         if not m:
-            raise EvolverError("no eigenvalue from ritz", command="ritz(-1,1)", tail=out,
+            raise EvolverError("no eigenvalue from ritz", command="ritz(-1, 2)", tail=out,
                                datafile=self.ev.datafile)
         return float(m.group(1))
+
+    def negative_eigenvalues(self) -> int:
+        """Number of negative eigenvalues of the area Hessian (0 = stable)."""
+        out = self.ev.run("eigenprobe 0")
+        m = re.search(r"Eigencounts:\s*(\d+)\s*<", out)
+        if not m:
+            raise EvolverError("no eigencounts from eigenprobe", command="eigenprobe 0",
+                               tail=out, datafile=self.ev.datafile)
+        return int(m.group(1))
 
     # -- moves ----------------------------------------------------------------------
     def set_positions(self, ids: np.ndarray, points: np.ndarray, axes: str = "xyz") -> None:
@@ -94,10 +110,12 @@ class Surface:
         """Scale ``z`` of the film and the rings by ``1 + factor``."""
         self.ev.run(f"stretch_film({1.0 + factor:.17g})")
 
-    def remesh_edges(self, edge_min: float, edge_max: float) -> tuple[int, int]:
+    def remesh_edges(self, edge_min: float, edge_max: float, needle: float) -> tuple[int, int]:
         """Refine edges longer than ``edge_max``, then delete those shorter than
-        ``edge_min``; returns (vertices added, vertices removed)."""
-        out = self.ev.run(f"quiet on; remesh_edges({edge_min:.17g}, {edge_max:.17g}); quiet off")
+        ``edge_min`` or than ``needle`` times the longest edge of their facets; returns
+        (vertices added, vertices removed)."""
+        out = self.ev.run(f"quiet on; remesh_edges({edge_min:.17g}, {edge_max:.17g}, "
+                          f"{needle:.17g}); quiet off")
         m = re.search(r"@EDGES (-?\d+) (-?\d+)", out)
         if not m:
             raise EvolverError("remesh_edges printed no counts", tail=out,

@@ -1,0 +1,127 @@
+# Soap films with creeping surface Plateau borders: one target per experiment.
+# `make help` lists them. Outputs are files; only verbs are .PHONY.
+
+.DEFAULT_GOAL := help
+.DELETE_ON_ERROR:
+SHELL := /bin/bash
+
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+EVOLVER_BIN := evolver/bin/evolver
+CODE := $(wildcard orchestrate/*.py) $(wildcard templates/*.j2) $(wildcard evolver/*.cmd)
+ANALYSIS := $(wildcard analysis/*.py) $(wildcard analysis/*/*.py)
+FIG := runs/figures
+FIGQ := runs/figures-quick
+RUN = $(PY) -m orchestrate run $< --out $(@D) --force --quiet && touch $@
+
+# The published scenes and their coarse twins.
+PAPER := hemicatenoid_n23_s5 hemicatenoid_n12_s5 hemicatenoid_n1_s5 hemicatenoid_n23_s72
+FIG8 := hemicatenoid_n1_s5 hemicatenoid_n23_s5 hemicatenoid_n12_s5
+
+.PHONY: help setup venv evolver demo test test-fast physics stress check render run \
+        figures figures-quick fig6 fig7 fig8 table1 movie critical bench-relax accuracy \
+        bench clean clobber
+
+help: ## list the targets
+	@grep -hE '^[a-zA-Z0-9_.-]+:.*## ' $(MAKEFILE_LIST) | \
+	  awk 'BEGIN {FS = ":.*## "}; {printf "  %-16s %s\n", $$1, $$2}'
+	@echo "  variables: SCENE=runs/<scene>.toml for check/render/run; EVOLVER=/path, EVOLVER_SRC=/path"
+
+# -- set-up ------------------------------------------------------------------------
+$(STAMP): pyproject.toml
+	@if ! $(PYTHON) -m venv --help >/dev/null 2>&1 || ! $(PYTHON) -c 'import ensurepip' 2>/dev/null; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	    echo "installing python3-venv"; apt-get update -q >/dev/null; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -q python3-venv >/dev/null; \
+	  else echo "error: $(PYTHON) cannot make a virtual environment; install python3-venv" >&2; exit 1; fi; \
+	fi
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[test,cluster]'
+	@touch $@
+
+venv: $(STAMP) ## Python environment with the project installed (.venv)
+
+evolver: ## build Surface Evolver 2.70 from Debian's source into evolver/bin (idempotent)
+	@bash evolver/build.sh
+
+setup: venv evolver ## everything a fresh Debian machine needs
+
+# -- the two README commands ---------------------------------------------------------
+demo: setup ## run the default scene end to end and draw its summary figure
+	@$(MAKE) --no-print-directory runs/hemicatenoid_n23_s5/.complete
+	$(PY) -m analysis sheet --runs runs/hemicatenoid_n23_s5 --out $(FIG)/hemicatenoid_n23_s5_sheet.png
+	@echo "figure: $(FIG)/hemicatenoid_n23_s5_sheet.png"
+
+test: setup ## run the test suite (unit + Evolver integration; ~10 min on 2 cores)
+	$(PY) -m pytest
+
+test-fast: venv ## only the tests that need no Evolver
+	$(PY) -m pytest -m "not evolver"
+
+physics: setup ## long physics runs checked against exact results (pytest -m physics)
+	$(PY) -m pytest -m physics
+
+stress: setup ## the stress suite of hard cases, with its table (pytest -m stress)
+	$(PY) -m pytest -m stress -s
+
+# -- scenes --------------------------------------------------------------------------
+check: venv ## print a scene resolved, every default filled in (SCENE=...)
+	$(PY) -m orchestrate check $(SCENE)
+
+render: venv ## write a scene's .fe for hand editing (SCENE=..., to runs/<name>.fe)
+	$(PY) -m orchestrate render $(SCENE) -o $(basename $(SCENE)).fe
+
+run: setup ## run one scene (SCENE=...) into runs/<name>/
+	$(PY) -m orchestrate run $(SCENE)
+
+runs/%/.complete: runs/%.toml $(CODE) | setup
+	$(RUN)
+
+# -- figures -------------------------------------------------------------------------
+$(FIG)/fig6.png: runs/hemicatenoid_n23_s5/.complete $(ANALYSIS)
+	$(PY) -m analysis fig6 --runs runs/hemicatenoid_n23_s5 --out $@
+$(FIG)/fig7.png: runs/hemicatenoid_n23_s5/.complete $(ANALYSIS)
+	$(PY) -m analysis fig7 --runs runs/hemicatenoid_n23_s5 --out $@
+$(FIG)/fig8.png: $(foreach s,$(FIG8),runs/$(s)/.complete) $(ANALYSIS)
+	$(PY) -m analysis fig8 --runs $(foreach s,$(FIG8),runs/$(s)) --out $@
+$(FIG)/table1.csv: $(foreach s,$(FIG8),runs/$(s)/.complete) $(ANALYSIS)
+	$(PY) -m analysis table1 --runs $(foreach s,$(FIG8),runs/$(s)) --out $@
+$(FIG)/movie.gif: runs/hemicatenoid_n23_s5/.complete $(ANALYSIS)
+	$(PY) -m analysis movie --runs runs/hemicatenoid_n23_s5 --out $@
+
+$(FIGQ)/fig6.png: runs/hemicatenoid_n23_s5_quick/.complete $(ANALYSIS)
+	$(PY) -m analysis fig6 --runs runs/hemicatenoid_n23_s5_quick --out $@
+$(FIGQ)/fig7.png: runs/hemicatenoid_n23_s5_quick/.complete $(ANALYSIS)
+	$(PY) -m analysis fig7 --runs runs/hemicatenoid_n23_s5_quick --out $@
+$(FIGQ)/fig8.png: $(foreach s,$(FIG8),runs/$(s)_quick/.complete) $(ANALYSIS)
+	$(PY) -m analysis fig8 --runs $(foreach s,$(FIG8),runs/$(s)_quick) --out $@
+$(FIGQ)/table1.csv: $(foreach s,$(FIG8),runs/$(s)_quick/.complete) $(ANALYSIS)
+	$(PY) -m analysis table1 --runs $(foreach s,$(FIG8),runs/$(s)_quick) --out $@
+
+fig6: $(FIG)/fig6.png ## Fig 6: the collapse as an image sequence (n = 2/3, 5%)
+fig7: $(FIG)/fig7.png ## Fig 7: cross-sections in the plane z = 0 before the pinch
+fig8: $(FIG)/fig8.png ## Fig 8: area, neck radius, neck speed for n = 1, 2/3, 1/2
+table1: $(FIG)/table1.csv ## Table 1: the Martini-glass angle for n = 1/2, 2/3, 1
+movie: $(FIG)/movie.gif ## the collapse as an animated GIF (and MP4 with ffmpeg)
+figures: fig6 fig7 fig8 table1 $(foreach s,$(PAPER),runs/$(s)/.complete) ## every figure, from the full scenes
+	@for s in $(PAPER); do $(PY) -m analysis sheet --runs runs/$$s --out $(FIG)/$${s}_sheet.png; done
+figures-quick: $(FIGQ)/fig6.png $(FIGQ)/fig7.png $(FIGQ)/fig8.png $(FIGQ)/table1.csv ## every figure from the quick scenes, into runs/figures-quick/
+
+# -- studies and benchmarks ---------------------------------------------------------------
+critical: runs/critical/summary.json ## critical half-separation d_c by bisection on the Hessian
+runs/critical/summary.json: $(CODE) | setup
+	$(PY) -m orchestrate.critical --out $(@D)
+
+bench-relax: runs/bench/relax.csv ## relaxation strategies: CPU seconds against vertex count
+runs/bench/relax.csv: $(CODE) | setup
+	$(PY) -m orchestrate.bench_relax --out $(@D)
+
+# -- housekeeping ---------------------------------------------------------------------
+clean: ## remove run outputs (runs/*/), keep the scenes
+	rm -rf $(filter-out runs/data/,$(wildcard runs/*/))
+
+clobber: clean ## also remove the Evolver build and the Python environment
+	rm -rf evolver/bin evolver/build evolver/doc $(VENV)

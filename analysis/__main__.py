@@ -1,0 +1,183 @@
+"""Command line: ``python -m analysis <figure> --runs DIR [DIR...] --out FILE [options]``.
+
+Figures (each writes PNG + PDF at FILE's stem unless noted):
+
+    fig6    image sequence at t - t_p = -51 -16 -6 0 10 35 ms   [--times-ms ... --ms-per-unit 76.9
+            --both-sides --no-plate --elev --azim]
+    fig7    cross-sections at z = 0 before the pinch              [--since -1 --count 12 --ms-per-unit]
+    fig8    area, r_n, neck speed vs t - t_p, one run per n       [--ms-per-unit --xlim LO HI
+            --speed-window 0.01 --experiment CSV --radius-mm 40 --viscosity 9.6
+            --exp-window-ms W]
+    table1  theta* per run: FILE.csv (n, theta_star_deg, theta_star_err_deg) and FILE.md
+                                                                  [--near-ring 0.3 --band 0.1]
+    sheet   per-run summary sheet                                 [--ms-per-unit --xlim LO HI]
+    movie   FILE.gif (+ FILE.mp4 if ffmpeg is on the PATH)         [--since -1 --fps 12
+            --max-frames 120 --ms-per-unit]
+    martini theta* against the near-ring window, printed           [--near-ring 0.2 0.3 0.4 ...]
+
+Times given on the command line are in R/v0 unless the option name says ms; ``--xlim``
+is in the plotted unit (ms with ``--ms-per-unit``). Errors are reported in one line;
+``-v`` shows progress, ``--debug`` the traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+import warnings
+from pathlib import Path
+
+from analysis import martini
+from analysis.figures import render3d
+from analysis.units import MS_PER_UNIT_EXPERIMENT, RADIUS_MM_EXPERIMENT
+
+log = logging.getLogger("analysis")
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m analysis", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("-v", "--verbose", action="store_true", help="log progress")
+    p.add_argument("--debug", action="store_true", help="show tracebacks")
+    sub = p.add_subparsers(dest="figure", required=True, metavar="figure")
+
+    def common(name: str, help_: str, ms_default: float | None = None) -> argparse.ArgumentParser:
+        s = sub.add_parser(name, help=help_, description=help_)
+        s.add_argument("--runs", nargs="+", required=True, type=Path, metavar="DIR",
+                       help="run directories")
+        s.add_argument("--out", required=True, type=Path, metavar="FILE", help="output file")
+        s.add_argument("--ms-per-unit", type=float, default=ms_default, metavar="MS",
+                       help="R/v0 in ms: show times in ms"
+                       + (f" (default {ms_default})" if ms_default else " (default: R/v0)"))
+        return s
+
+    s = common("fig6", "image sequence of the collapse (3D)", MS_PER_UNIT_EXPERIMENT)
+    s.add_argument("--times-ms", nargs="+", type=float, default=None, metavar="T",
+                   help="t - t_p of the panels, ms (default: -51 -16 -6 0 10 35)")
+    s.add_argument("--both-sides", action="store_true", help="draw the other hemicatenoid")
+    s.add_argument("--no-plate", action="store_true", help="do not draw the plate")
+    s.add_argument("--elev", type=float, default=render3d.View.elev, help="camera elevation")
+    s.add_argument("--azim", type=float, default=render3d.View.azim, help="camera azimuth")
+
+    s = common("fig7", "cross-sections of the film at z = 0 before the pinch")
+    s.add_argument("--since", type=float, default=-1.0, metavar="TAU",
+                   help="earliest t - t_p shown, R/v0 (default -1)")
+    s.add_argument("--count", type=int, default=12, help="at most this many sections")
+
+    s = common("fig8", "area, neck radius and neck speed against t - t_p")
+    s.add_argument("--xlim", nargs=2, type=float, metavar=("LO", "HI"),
+                   help="time window, in the plotted unit (ms with --ms-per-unit)")
+    s.add_argument("--experiment", type=Path, metavar="CSV",
+                   help="experimental neck radius, columns t_ms, neck_radius_mm")
+    s.add_argument("--radius-mm", type=float, default=RADIUS_MM_EXPERIMENT,
+                   help=f"ring radius of the experiment, mm (default {RADIUS_MM_EXPERIMENT:g})")
+    s.add_argument("--viscosity", type=float, default=None, metavar="MPAS",
+                   help="bulk viscosity of the experiment, mPa s (label only)")
+    s.add_argument("--speed-window", type=float, default=None, metavar="H",
+                   help="half-width of the neck-speed fit, R/v0 (default 0.01)")
+    s.add_argument("--exp-window-ms", type=float, default=None, metavar="W",
+                   help="half-width of the speed fit on the experiment, ms "
+                        "(default: the 11 nearest samples)")
+
+    s = common("table1", "Martini-glass angle per run (CSV + Markdown)")
+    s.add_argument("--near-ring", type=float, default=martini.NEAR_RING, metavar="S",
+                   help=f"arc length from the ring fitted, R (default {martini.NEAR_RING})")
+    s.add_argument("--band", type=float, default=martini.BAND,
+                   help=f"relative std band for the error bar (default {martini.BAND})")
+
+    s = common("sheet", "summary sheet of one run")
+    s.add_argument("--xlim", nargs=2, type=float, metavar=("LO", "HI"),
+                   help="time window, in the plotted unit (ms with --ms-per-unit)")
+
+    s = common("movie", "animated GIF (and MP4) of the collapse")
+    s.add_argument("--since", type=float, default=-1.0, metavar="TAU",
+                   help="first t - t_p shown, R/v0 (default -1)")
+    s.add_argument("--fps", type=int, default=12)
+    s.add_argument("--max-frames", type=int, default=120)
+
+    s = sub.add_parser("martini", help="theta* against the near-ring window (printed)")
+    s.add_argument("--runs", nargs="+", required=True, type=Path, metavar="DIR")
+    s.add_argument("--near-ring", nargs="+", type=float,
+                   default=[0.2, 0.25, 0.3, 0.4, 0.5, 0.6], metavar="S")
+    s.add_argument("--band", type=float, default=martini.BAND)
+    return p
+
+
+def _run(a: argparse.Namespace) -> list[Path]:
+    from analysis.figures import fig6, fig7, fig8, movie, sheet, table1
+
+    if a.figure == "fig6":
+        view = render3d.View(elev=a.elev, azim=a.azim)
+        times = tuple(a.times_ms) if a.times_ms else fig6.TIMES_MS
+        return fig6.fig6(a.runs, a.out, times, a.ms_per_unit or MS_PER_UNIT_EXPERIMENT,
+                         both_sides=a.both_sides, plate=not a.no_plate, view=view)
+    if a.figure == "fig7":
+        return fig7.fig7(a.runs, a.out, since=a.since, count=a.count, ms_per_unit=a.ms_per_unit)
+    if a.figure == "fig8":
+        exp = None
+        if a.experiment:
+            from analysis.overlay import load_experiment
+            exp = load_experiment(a.experiment, a.radius_mm, a.viscosity,
+                                  half_width_ms=a.exp_window_ms)
+            print(f"{a.experiment}: v0 = {exp.v0_m_per_s:.4g} m/s, t_p* = "
+                  f"{exp.t_pinch_ms:.4g} ms, R/v0 = {exp.ms_per_unit:.4g} ms", file=sys.stderr)
+        kw = {"half_width": a.speed_window} if a.speed_window else {}
+        return fig8.fig8(a.runs, a.out, ms_per_unit=a.ms_per_unit, experiment=exp,
+                         xlim=tuple(a.xlim) if a.xlim else None, **kw)
+    if a.figure == "table1":
+        return table1.table1(a.runs, a.out, near_ring=a.near_ring, band=a.band)
+    if a.figure == "sheet":
+        return sheet.sheet(a.runs, a.out, ms_per_unit=a.ms_per_unit,
+                           xlim=tuple(a.xlim) if a.xlim else None)
+    if a.figure == "movie":
+        return movie.movie(a.runs, a.out, since=a.since, fps=a.fps, max_frames=a.max_frames,
+                           ms_per_unit=a.ms_per_unit)
+    if a.figure == "martini":
+        _print_martini(a.runs, a.near_ring, a.band)
+        return []
+    raise AssertionError(a.figure)
+
+
+def _print_martini(runs: list[Path], windows: list[float], band: float) -> None:
+    from analysis.load import load_run
+
+    print("run\tn\tnear_ring_R\ttheta_star_deg\terr_deg\tt_minus_tp\tband_frames\tclear")
+    for path in runs:
+        run = load_run(path)
+        for s in windows:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", martini.MartiniWarning)
+                try:
+                    r = martini.martini_angle(run.spb, near_ring=s, band=band)
+                except ValueError as err:
+                    print(f"{run.name}\t{run.n_label}\t{s:g}\t-\t-\t-\t-\t{err}")
+                    continue
+            print(f"{run.name}\t{run.n_label}\t{s:g}\t{r.theta_star_deg:.3f}\t{r.err_deg:.3f}"
+                  f"\t{r.tau:+.4f}\t{int(r.frames['in_band'].sum())}\t"
+                  f"{'yes' if r.clear else 'no: ' + '; '.join(r.notes)}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    a = _parser().parse_args(argv)
+    logging.basicConfig(level=logging.INFO if a.verbose else logging.WARNING,
+                        format="%(levelname)s %(name)s: %(message)s")
+    logging.getLogger("fontTools").setLevel(logging.WARNING)
+    logging.getLogger("matplotlib").setLevel(logging.WARNING)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    try:
+        written = _run(a)
+    except Exception as err:  # one line for the user; the traceback with --debug
+        if a.debug:
+            raise
+        print(f"error: {type(err).__name__}: {err}", file=sys.stderr)
+        return 1
+    for p in written:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

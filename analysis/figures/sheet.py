@@ -1,0 +1,197 @@
+"""Per-run summary sheet: every recorded curve of one run on one page.
+
+Panels against ``t - t_p`` (R/v0, or ms with ``ms_per_unit``):
+(a) area, film and axisymmetric; (b) ``r_n``; (c) neck speed, local-polynomial
+(solid) and recorded backward difference (grey); (d) ``theta`` at the ring: recorded
+(grey), fitted on the contours (:func:`analysis.metrics.ring_angle_series`), and the
+near-ring line fits of the Martini analysis with ``theta*`` marked; (e) the std of
+those line fits (R) with the band; (f) ``cos Psi`` min and max along the SPB;
+(g) ``cos Psi`` along the SPB against arc length from the ring (colour map; values
+below 0 in magenta); (h) area change per step over the predicted dissipation
+``-dt sum v cos(Psi) l`` (1 when the discrete step obeys the dissipation law);
+(i) vertex and facet counts; (j) relaxation iterations; (k) wall time per step.
+
+    python -m analysis sheet --runs runs/hemicatenoid_n23_s5 --out figs/sheet_n23.png
+"""
+
+from __future__ import annotations
+
+import logging
+import warnings
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+from matplotlib import colormaps
+from matplotlib.axes import Axes
+from matplotlib.ticker import MaxNLocator
+
+from analysis import contour, martini, metrics
+from analysis.figures import style
+from analysis.figures.fig8 import axisym_area
+from analysis.load import Run, load_run
+
+log = logging.getLogger(__name__)
+
+#: Steps in the running mean/median of the per-step panels (j, k).
+ROLL = 50
+
+
+def cos_psi_map(run: Run, points: int = 200) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(tau, s, C)``: ``cos Psi`` of every contour resampled on ``points`` arc lengths
+    ``s`` (R) from the ring foot; ``C[i, j]`` is NaN beyond the end of contour ``i``."""
+    fr = list(contour.frames(run.spb))
+    if not fr:
+        raise ValueError(f"{run.path / 'spb.csv'}: no contours")
+    smax = max(f.s[-1] for f in fr)
+    s = np.linspace(0.0, smax, points)
+    c = np.full((len(fr), points), np.nan)
+    for i, f in enumerate(fr):
+        fs = f.s
+        inside = s <= fs[-1]
+        c[i, inside] = np.interp(s[inside], fs, f.cos_psi)
+    return np.array([f.tau for f in fr]), s, c
+
+
+def _edges(x: np.ndarray) -> np.ndarray:
+    mid = 0.5 * (x[1:] + x[:-1])
+    return np.concatenate([[x[0] - (mid[0] - x[0]) if len(x) > 1 else x[0] - 0.5], mid,
+                           [x[-1] + (x[-1] - mid[-1]) if len(x) > 1 else x[-1] + 0.5]])
+
+
+def sheet(run_dirs: Sequence[Path | str], out: Path | str, ms_per_unit: float | None = None,
+          xlim: tuple[float, float] | None = None,
+          near_ring: float = martini.NEAR_RING) -> list[Path]:
+    """Draw the summary sheet of the first run of ``run_dirs``; write PNG and PDF at
+    ``out``. ``xlim`` in the plotted time unit; ``near_ring`` (R) for the Martini fits."""
+    if len(run_dirs) != 1:
+        raise ValueError(f"sheet draws one run; got {len(run_dirs)} run directories")
+    run = load_run(run_dirs[0])
+    scale, tlabel = style.time_axis(ms_per_unit)
+    ts = run.timeseries
+    x = ts["tau"].to_numpy() * scale
+    fig = style.figure(style.DOUBLE, 8.6)
+    with style.style():
+        gs = fig.add_gridspec(4, 3, hspace=0.42, wspace=0.38, left=0.08, right=0.98,
+                              bottom=0.06, top=0.95)
+        ax = {k: fig.add_subplot(gs[r, c]) for k, (r, c) in
+              zip("abcdefhijk", [(0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (1, 2), (2, 2),
+                                 (3, 0), (3, 1), (3, 2)])}
+        ax["g"] = fig.add_subplot(gs[2, 0:2])
+        c0 = style.n_colour(run.n)
+
+        ax["a"].plot(x, ts["area_norm"], color=c0, label="film")
+        area = axisym_area(run)
+        ax["a"].plot(area["tau"] * scale, area["area_axisym"], color=c0, ls="--", lw=1.0,
+                     label="axisymmetric")
+        ax["a"].axhline(1.0, color="0.5", ls=":", lw=0.8)
+        ax["a"].set_ylabel(r"$A/(\pi R^2)$")
+        ax["a"].legend(loc="lower left")
+
+        ax["b"].plot(x, metrics.neck_radius_rn(ts["neck_radius"].to_numpy()), color=c0)
+        ax["b"].set_ylabel(r"$r_n = \zeta_n/a_c$")
+
+        ax["c"].plot(x, ts["neck_speed"], color="0.65", lw=0.8, label="backward difference")
+        ax["c"].plot(x, metrics.neck_speed(ts), color=c0, lw=1.0, label="local fit")
+        ax["c"].axhline(-1.0, color="0.5", ls=":", lw=0.8)
+        ax["c"].set_ylabel(r"$\mathrm{d}\zeta_n/\mathrm{d}t$ ($v_0$)")
+        ax["c"].legend(loc="lower left")
+
+        _martini_panels(run, ax["d"], ax["e"], scale, near_ring, c0)
+
+        ax["f"].plot(x, ts["cos_psi_max"], color="#b8293d", lw=1.0, label="max")
+        ax["f"].plot(x, ts["cos_psi_min"], color="#1b6ac9", lw=1.0, label="min")
+        ax["f"].axhline(0.0, color="0.5", ls=":", lw=0.8)
+        ax["f"].set_ylabel(r"$\cos\Psi$ along the SPB")
+        ax["f"].legend(loc="upper left")
+
+        tau, s, cmap_data = cos_psi_map(run)
+        cmap = colormaps["viridis"].with_extremes(under="#ff00ff", bad="white")
+        mesh = ax["g"].pcolormesh(_edges(tau * scale), _edges(s), cmap_data.T, cmap=cmap,
+                                  vmin=0.0, vmax=1.0, shading="flat", rasterized=True)
+        cb = fig.colorbar(mesh, ax=ax["g"], extend="min", pad=0.01, aspect=15)
+        cb.set_label(r"$\cos\Psi$")
+        ax["g"].set_ylabel(r"arc length from ring $s/R$")
+
+        ratio = ts["area_change"] / ts["area_change_predicted"]
+        ax["h"].plot(x, ratio, color=c0, lw=0.8)
+        ax["h"].axhline(1.0, color="0.5", ls=":", lw=0.8)
+        lo, hi = np.nanpercentile(ratio, [0.5, 99.5]) if ratio.notna().any() else (0.9, 1.1)
+        ax["h"].set_ylim(min(lo, 0.99) - 0.005, max(hi, 1.01) + 0.005)
+        ax["h"].set_ylabel(r"$\Delta A / \Delta A_\mathrm{pred}$")
+
+        ax["i"].plot(x, ts["vertices"], color="k", lw=1.0, label="vertices")
+        ax["i"].plot(x, ts["facets"], color="0.55", lw=1.0, label="facets")
+        ax["i"].set_ylabel("mesh size")
+        ax["i"].legend(loc="center left")
+
+        it = ts["relax_iterations"]
+        ax["j"].plot(x, it, ".", color="0.6", ms=1.2, label="per step")
+        ax["j"].plot(x, it.rolling(ROLL, center=True, min_periods=1).mean(), color=c0,
+                     lw=1.0, label=f"mean of {ROLL} steps")
+        ax["j"].set_ylabel("relax iterations")
+        ax["j"].yaxis.set_major_locator(MaxNLocator(integer=True))
+        ax["j"].legend(loc="upper left")
+
+        if "wall_s" in ts:
+            per_step = pd.Series(np.diff(ts["wall_s"].to_numpy(), prepend=np.nan) * 1e3)
+            ax["k"].plot(x, per_step, color="0.75", lw=0.4)
+            ax["k"].plot(x, per_step.rolling(ROLL, center=True, min_periods=1).median(),
+                         color="k", lw=1.0, label=f"median of {ROLL} steps")
+            ax["k"].set_ylim(0, np.nanpercentile(per_step, 99) * 1.2 + 1e-9)
+            ax["k"].legend(loc="upper left")
+        ax["k"].set_ylabel("wall time per step (ms)")
+
+        for key, a in ax.items():
+            a.axvline(0.0, color="0.75", lw=0.6, zorder=0)
+            if xlim is not None:
+                a.set_xlim(*xlim)
+                if key in "abcdfij":
+                    style.fit_y_to_x(a)
+            a.set_xlabel(tlabel)
+            a.text(0.97, 0.94, f"({key})", transform=a.transAxes, ha="right", va="top",
+                   fontweight="bold",
+                   bbox=dict(facecolor="white", edgecolor="none", alpha=0.8, pad=1.0))
+        s_ = run.summary
+        fig.suptitle(f"{run.name}: {style.n_text(run.n_label)}, stretch {s_.get('stretch', '?')}, "
+                     f"edge {s_.get('edge', '?')}, dt {s_.get('dt', '?')}, "
+                     f"{s_.get('integrator', '?')}; {s_.get('steps', '?')} steps, "
+                     f"$t_p$ = {s_.get('t_pinch', float('nan')):.4g}, "
+                     f"wall {s_.get('wall_s', float('nan')):.0f} s, status {s_.get('status', '?')}",
+                     fontsize=8.5)
+    return style.save(fig, out)
+
+
+def _martini_panels(run: Run, ax_t: Axes, ax_s: Axes, scale: float, near_ring: float,
+                    colour: str) -> None:
+    """theta(t) (recorded, fitted at the ring, near-ring line fits) and the fits' std."""
+    ts = run.timeseries
+    ax_t.plot(ts["tau"] * scale, ts["theta_ring_deg"], color="0.65", lw=1.6,
+              label="recorded")
+    th = metrics.ring_angle_series(run.spb)
+    ax_t.plot(th["tau"] * scale, th["theta_deg"], color=colour, lw=0.9, label="at ring")
+    ax_t.set_ylabel(r"$\theta$ (deg)")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", martini.MartiniWarning)
+        try:
+            res = martini.martini_angle(run.spb, near_ring=near_ring)
+        except ValueError as err:
+            log.warning("%s: no Martini fit: %s", run.name, err)
+            res = None
+    for w in caught:
+        log.warning("%s: %s", run.name, w.message)
+    if res is not None:
+        f = res.frames
+        ax_t.plot(f["tau"] * scale, f["theta_deg"], color="k", lw=0.8, ls="--",
+                  label=f"line fit, $s \\leq$ {near_ring:g} R")
+        ax_t.errorbar([res.tau * scale], [res.theta_star_deg], yerr=[res.err_deg], fmt="o",
+                      ms=3.5, color="#b8293d", capsize=2,
+                      label=f"$\\theta^*$ = {res.theta_star_deg:.1f}$\\degree$")
+        ax_s.semilogy(f["tau"] * scale, f["std"], color=colour, lw=1.0)
+        band = f[f["in_band"]]
+        ax_s.semilogy(band["tau"] * scale, band["std"], "o", ms=3, color="#b8293d",
+                      label=f"within {res.band:.0%} of min")
+        ax_s.legend(loc="lower left")
+    ax_t.legend(loc="lower right", fontsize=6.5)
+    ax_s.set_ylabel(r"line-fit std near ring ($R$)")

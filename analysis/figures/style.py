@@ -1,0 +1,131 @@
+"""Look and output of every figure: fonts, sizes, colours per exponent, saving.
+
+Figures are built on :class:`matplotlib.figure.Figure` directly (no pyplot state, no
+interactive backend), rendered by Agg, and saved as PNG and PDF side by side.
+"""
+
+from __future__ import annotations
+
+import logging
+from contextlib import contextmanager
+from fractions import Fraction
+from pathlib import Path
+from typing import Iterator
+
+import matplotlib
+from matplotlib.figure import Figure
+
+log = logging.getLogger(__name__)
+
+#: Widths (inches) of a single- and a double-column figure.
+SINGLE, DOUBLE = 3.4, 7.0
+
+RC = {
+    "font.size": 8.5,
+    "axes.labelsize": 9,
+    "axes.titlesize": 9,
+    "legend.fontsize": 7.5,
+    "xtick.labelsize": 8,
+    "ytick.labelsize": 8,
+    "lines.linewidth": 1.3,
+    "axes.linewidth": 0.7,
+    "xtick.direction": "in",
+    "ytick.direction": "in",
+    "xtick.top": True,
+    "ytick.right": True,
+    "legend.frameon": False,
+    "mathtext.fontset": "dejavusans",
+    "savefig.dpi": 250,
+    "savefig.bbox": "tight",
+    "savefig.pad_inches": 0.03,
+    "pdf.fonttype": 42,
+}
+
+_N_COLOURS = {Fraction(1, 2): "#1b6ac9", Fraction(2, 3): "#e07b00", Fraction(1): "#2a9d3f",
+              Fraction(4, 3): "#b8293d"}
+_CYCLE = ("#6a3d9a", "#8c564b", "#17becf", "#7f7f7f")
+
+
+@contextmanager
+def style() -> Iterator[None]:
+    """The house rc settings, for the duration of the block."""
+    with matplotlib.rc_context(RC):
+        yield
+
+
+def figure(width: float, height: float) -> Figure:
+    """A new Agg figure of the given size (inches), with the house style applied."""
+    with style():
+        return Figure(figsize=(width, height), layout=None)
+
+
+def outputs(out: Path | str, suffixes: tuple[str, ...] = (".png", ".pdf")) -> list[Path]:
+    """The files written for ``out``: its stem with each of ``suffixes``."""
+    out = Path(out)
+    base = out.with_suffix("") if out.suffix.lower() in suffixes else out
+    return [base.with_name(base.name + s) for s in suffixes]
+
+
+def save(fig: Figure, out: Path | str) -> list[Path]:
+    """Save ``fig`` as ``<out>.png`` and ``<out>.pdf`` (``out``'s suffix, if one of
+    these, is replaced); parents are created. Returns the paths written."""
+    paths = outputs(out)
+    paths[0].parent.mkdir(parents=True, exist_ok=True)
+    with style():
+        for p in paths:
+            fig.savefig(p)
+    log.info("wrote %s", ", ".join(map(str, paths)))
+    return paths
+
+
+def fit_y_to_x(ax, margin: float = 0.05) -> None:
+    """Set the y-limits of ``ax`` to the data of its lines inside the current x-limits
+    (linear axes only; reference lines drawn in axes coordinates are ignored; an axis
+    with no such data is left alone)."""
+    import numpy as np
+
+    x0, x1 = sorted(ax.get_xlim())
+    lo, hi = np.inf, -np.inf
+    for line in ax.get_lines():
+        if line.get_transform() != ax.transData:  # axhline / axvline
+            continue
+        x = np.asarray(line.get_xdata(), float)
+        y = np.asarray(line.get_ydata(), float)
+        if x.shape != y.shape or x.size < 2:
+            continue
+        m = (x >= x0) & (x <= x1) & np.isfinite(y)
+        if m.any():
+            lo, hi = min(lo, y[m].min()), max(hi, y[m].max())
+    if np.isfinite(lo) and hi > lo:
+        pad = margin * (hi - lo)
+        ax.set_ylim(lo - pad, hi + pad)
+
+
+def time_axis(ms_per_unit: float | None) -> tuple[float, str]:
+    """``(scale, label)`` for a ``t - t_p`` axis: ``tau * scale`` is plotted.
+
+    ``ms_per_unit`` (R/v0 in ms) gives milliseconds; ``None`` the unit ``R/v0``.
+    """
+    if ms_per_unit:
+        return float(ms_per_unit), r"$t - t_p$ (ms)"
+    return 1.0, r"$(t - t_p)\,v_0/R$"
+
+
+def time_unit_label(ms_per_unit: float | None) -> str:
+    return "ms" if ms_per_unit else r"$R/v_0$"
+
+
+def signed(x: float, fmt: str = "g") -> str:
+    """``x`` with an explicit sign and a typographic minus (``0`` unsigned)."""
+    if x == 0:
+        return format(0.0, fmt)
+    return format(x, "+" + fmt).replace("-", "\u2212")
+
+
+def n_colour(n: Fraction, k: int = 0) -> str:
+    """The colour of exponent ``n`` (fixed for 1/2, 2/3, 1, 4/3; else by index ``k``)."""
+    return _N_COLOURS.get(n, _CYCLE[k % len(_CYCLE)])
+
+
+def n_text(label: str) -> str:
+    return f"$n$ = {label}"

@@ -1,0 +1,190 @@
+"""Read a run directory written by the orchestrator (read-only).
+
+A run directory holds ``summary.json``, ``scene.toml``, ``timeseries.csv``,
+``spb.csv``, ``snapshots.csv`` and ``snapshots/step_XXXXXXX.fe``. :func:`load_run`
+reads the first five, checks the columns and keys the analysis relies on, and adds
+one derived column ``tau`` to every table:
+
+    tau = t_minus_tp / time_unit      (t - t_p in R/v0)
+
+where ``time_unit`` (``summary.json``) is ``R/v0`` in the scene's time unit. For a
+run that never pinched ``tau = t / time_unit`` (time from the start) and
+:attr:`Run.pinched` is false. Lengths stay in ``R``. Every error names the file at
+fault.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import tomllib
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+
+import pandas as pd
+
+from analysis import snapshot as _snapshot
+from analysis.units import exponent
+
+log = logging.getLogger(__name__)
+
+
+class RunError(ValueError):
+    """A run directory is missing a file or holds a file the analysis cannot use."""
+
+
+SUMMARY_KEYS = ("n", "pinched", "t_pinch", "time_unit")
+TIMESERIES_COLUMNS = ("step", "t", "t_minus_tp", "phase", "area_norm", "area_axisym_norm",
+                      "neck_radius", "neck_speed", "theta_ring_deg", "cos_psi_min",
+                      "cos_psi_max", "vertices", "facets", "relax_iterations")
+SPB_COLUMNS = ("step", "t", "t_minus_tp", "chain", "z", "zeta", "cos_psi")
+SNAPSHOT_COLUMNS = ("step", "t", "t_minus_tp", "phase", "file")
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run directory, read. Tables carry the extra column ``tau`` (t - t_p, R/v0)."""
+
+    path: Path
+    summary: dict
+    scene: dict
+    timeseries: pd.DataFrame
+    spb: pd.DataFrame
+    snapshots: pd.DataFrame
+
+    @property
+    def n_label(self) -> str:
+        """The friction exponent as written in ``summary.json`` (e.g. ``"2/3"``)."""
+        return str(self.summary["n"])
+
+    @property
+    def n(self) -> Fraction:
+        """The friction exponent ``n`` as a fraction."""
+        return exponent(self.summary["n"])
+
+    @property
+    def pinched(self) -> bool:
+        return bool(self.summary["pinched"])
+
+    @property
+    def time_unit(self) -> float:
+        """``R/v0`` in the scene's time unit."""
+        return float(self.summary["time_unit"])
+
+    @property
+    def name(self) -> str:
+        return self.path.name
+
+    def snapshot_file(self, step: int) -> Path:
+        """Path of the snapshot taken at ``step`` (KeyError if there is none)."""
+        rows = self.snapshots[self.snapshots["step"] == step]
+        if rows.empty:
+            raise KeyError(f"{self.path / 'snapshots.csv'}: no snapshot at step {step}")
+        return self.path / str(rows["file"].iloc[0])
+
+    def snapshot(self, step: int) -> _snapshot.Snapshot:
+        """The film mesh at ``step`` (one quarter, lab frame, lengths in R)."""
+        path = self.snapshot_file(step)
+        if not path.is_file():
+            raise RunError(f"{path}: snapshot listed in snapshots.csv is missing")
+        return _snapshot.read(path)
+
+    def nearest_snapshot(self, tau: float) -> pd.Series:
+        """The row of ``snapshots`` whose ``tau`` is nearest to ``tau`` (R/v0)."""
+        if self.snapshots.empty:
+            raise RunError(f"{self.path / 'snapshots.csv'}: no snapshots listed")
+        i = (self.snapshots["tau"] - tau).abs().idxmin()
+        return self.snapshots.loc[i]
+
+
+def load_run(path: Path | str) -> Run:
+    """Read the run directory ``path`` into a :class:`Run`.
+
+    Raises :class:`RunError` naming the file when a file is missing, unreadable, or
+    lacks a key or column listed in ``SUMMARY_KEYS`` / ``*_COLUMNS``.
+    """
+    path = Path(path)
+    if not path.is_dir():
+        raise RunError(f"{path}: not a run directory")
+    summary = _read_summary(path / "summary.json")
+    scene = _read_scene(path / "scene.toml")
+    time_unit = float(summary["time_unit"])
+    if not (math.isfinite(time_unit) and time_unit > 0):
+        raise RunError(f"{path / 'summary.json'}: time_unit must be a positive number, "
+                       f"got {summary['time_unit']!r}")
+    try:
+        exponent(summary["n"])
+    except ValueError as err:
+        raise RunError(f"{path / 'summary.json'}: {err}") from None
+    pinched = bool(summary["pinched"])
+    tables = {}
+    for name, cols in (("timeseries.csv", TIMESERIES_COLUMNS), ("spb.csv", SPB_COLUMNS),
+                       ("snapshots.csv", SNAPSHOT_COLUMNS)):
+        df = _read_table(path / name, cols)
+        df["tau"] = _tau(df, time_unit, pinched, path / name)
+        tables[name] = df
+    if not pinched:
+        log.warning("%s: the run did not pinch; tau is the time from the start (R/v0)", path)
+    return Run(path=path, summary=summary, scene=scene, timeseries=tables["timeseries.csv"],
+               spb=tables["spb.csv"], snapshots=tables["snapshots.csv"])
+
+
+def _read_summary(file: Path) -> dict:
+    try:
+        summary = json.loads(file.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise RunError(f"{file}: missing (is the run finished?)") from None
+    except (OSError, json.JSONDecodeError) as err:
+        raise RunError(f"{file}: cannot read JSON: {err}") from None
+    if not isinstance(summary, dict):
+        raise RunError(f"{file}: expected a JSON object")
+    missing = [k for k in SUMMARY_KEYS if k not in summary]
+    if missing:
+        raise RunError(f"{file}: missing key(s) {', '.join(missing)}")
+    return summary
+
+
+def _read_scene(file: Path) -> dict:
+    try:
+        with open(file, "rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError:
+        raise RunError(f"{file}: missing") from None
+    except (OSError, tomllib.TOMLDecodeError) as err:
+        raise RunError(f"{file}: cannot read TOML: {err}") from None
+
+
+def _read_table(file: Path, columns: tuple[str, ...]) -> pd.DataFrame:
+    try:
+        df = pd.read_csv(file)
+    except FileNotFoundError:
+        raise RunError(f"{file}: missing") from None
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
+        raise RunError(f"{file}: cannot read CSV: {err}") from None
+    missing = [c for c in columns if c not in df.columns]
+    if missing:
+        raise RunError(f"{file}: missing column(s) {', '.join(missing)}; "
+                       f"found {', '.join(map(str, df.columns))}")
+    text = {"phase", "file"}
+    for col in df.columns:
+        if col in text:
+            continue
+        if not pd.api.types.is_numeric_dtype(df[col]):
+            converted = pd.to_numeric(df[col], errors="coerce")
+            bad = converted.isna() & df[col].notna()
+            if bad.any():
+                row = int(bad.to_numpy().nonzero()[0][0])
+                raise RunError(f"{file}: column {col!r}, data row {row + 1}: "
+                               f"expected a number, got {df[col].iloc[row]!r}")
+            df[col] = converted
+    return df
+
+
+def _tau(df: pd.DataFrame, time_unit: float, pinched: bool, file: Path) -> pd.Series:
+    if pinched:
+        if df["t_minus_tp"].isna().all() and len(df):
+            raise RunError(f"{file}: the run pinched but column t_minus_tp is empty")
+        return df["t_minus_tp"] / time_unit
+    return df["t"] / time_unit

@@ -1,0 +1,167 @@
+"""Scalar measures of a collapse (brief section 3): neck radius and speed, ring angle,
+axisymmetric area.
+
+Units: lengths in ``R``, times in ``R/v0`` (the ``tau`` column of
+:mod:`analysis.load`), speeds in ``v0``, angles in degrees.
+
+Neck speed. The recorded ``neck_speed`` is a backward difference over one step; it
+carries the jitter of remeshing (a vertex swap moves the discrete minimum by a
+fraction of an edge) and is noisy on experimental data. :func:`local_poly_derivative`
+is the robust alternative used throughout: at each sample a polynomial of degree
+``degree`` (default 2) is fitted by weighted least squares to the samples within
+``half_width`` in time (tricube weights in ``|t - t_i| / h_i``, ``h_i`` the largest
+distance in the window), and its slope at ``t_i`` is returned. This is a
+Savitzky-Golay filter generalised to non-uniform sampling (a local-polynomial, or
+LOESS, derivative). On a symmetric window the degree-2 estimate has bias
+``~ y''' h^2 / 10`` and noise ``~ sigma / (h sqrt(N))`` for ``N`` samples in the
+window; near the ends the window becomes one-sided, with larger noise.
+Default window for simulations: ``half_width = 0.01 R/v0`` (about 20 steps of
+``dt = 1e-3``), short against the time over which the neck speed changes
+(``~0.1 R/v0`` just before the pinch), long against the remeshing jitter.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from analysis import contour
+from analysis.units import A_C
+
+#: Default half-width of the neck-speed window, in R/v0.
+NECK_SPEED_HALF_WIDTH = 0.01
+#: Default arc length (R) over which the ring angle ``theta(t)`` is fitted.
+RING_ANGLE_LENGTH = 0.15
+
+
+def neck_radius_rn(zeta_n: np.ndarray | float) -> np.ndarray | float:
+    """``r_n = zeta_n / a_c``: neck radius in units of the critical catenoid neck."""
+    r = np.asarray(zeta_n, float) / A_C
+    return float(r) if r.ndim == 0 else r
+
+
+def local_poly_derivative(t: np.ndarray, y: np.ndarray, half_width: float | None = None,
+                          degree: int = 2, min_points: int | None = None) -> np.ndarray:
+    """``dy/dt`` at every sample by a local weighted polynomial fit (see module doc).
+
+    ``t`` must be strictly increasing where ``y`` is finite; samples with a NaN in
+    ``t`` or ``y`` are ignored and get NaN. The window of sample ``i`` holds the
+    samples with ``|t_j - t_i| <= half_width``, or, if they are fewer than
+    ``min_points`` (default ``degree + 3``), the ``min_points`` samples nearest to
+    ``t_i``. ``half_width=None`` uses ``min_points`` samples everywhere.
+    """
+    t = np.asarray(t, float)
+    y = np.asarray(y, float)
+    if t.shape != y.shape or t.ndim != 1:
+        raise ValueError("t and y must be 1-D arrays of the same length")
+    if min_points is None:
+        min_points = degree + 3
+    if min_points < degree + 1:
+        raise ValueError(f"min_points must be at least degree + 1 = {degree + 1}")
+    out = np.full(len(t), np.nan)
+    ok = np.flatnonzero(np.isfinite(t) & np.isfinite(y))
+    if len(ok) < degree + 1:
+        return out
+    tt, yy = t[ok], y[ok]
+    if np.any(np.diff(tt) <= 0):
+        raise ValueError("t must be strictly increasing")
+    n = len(tt)
+    k = min(min_points, n)
+    for i in range(n):
+        if half_width is not None:
+            lo = np.searchsorted(tt, tt[i] - half_width, "left")
+            hi = np.searchsorted(tt, tt[i] + half_width, "right")
+        else:
+            lo = hi = i
+        if hi - lo < k:
+            lo, hi = _nearest_window(tt, i, k)
+        dt = tt[lo:hi] - tt[i]
+        h = np.abs(dt).max() * (1 + 1e-9)
+        u = dt / h
+        w = np.sqrt((1 - np.abs(u) ** 3) ** 3)  # sqrt: weights enter squared in lstsq
+        a = np.vander(u, degree + 1, increasing=True) * w[:, None]
+        coef, *_ = np.linalg.lstsq(a, yy[lo:hi] * w, rcond=None)
+        out[ok[i]] = coef[1] / h
+    return out
+
+
+def _nearest_window(t: np.ndarray, i: int, k: int) -> tuple[int, int]:
+    """The contiguous window of ``k`` samples nearest to ``t[i]`` (sorted ``t``)."""
+    lo, hi = i, i + 1
+    while hi - lo < k:
+        if lo == 0:
+            hi += 1
+        elif hi == len(t):
+            lo -= 1
+        elif t[i] - t[lo - 1] <= t[hi] - t[i]:
+            lo -= 1
+        else:
+            hi += 1
+    return lo, hi
+
+
+def neck_speed(timeseries: pd.DataFrame,
+               half_width: float = NECK_SPEED_HALF_WIDTH) -> np.ndarray:
+    """``d zeta_n / d tau`` in ``v0`` for each row of ``timeseries`` (NaN after the pinch).
+
+    Uses the ``tau`` (R/v0) and ``neck_radius`` (R) columns and
+    :func:`local_poly_derivative` with window ``half_width`` (R/v0); the fit never
+    mixes collapse and post-pinch rows, since ``neck_radius`` is empty after the pinch.
+    """
+    return local_poly_derivative(timeseries["tau"].to_numpy(float),
+                                 timeseries["neck_radius"].to_numpy(float), half_width)
+
+
+def ring_angle_deg(z: np.ndarray, zeta: np.ndarray, near_ring: float = RING_ANGLE_LENGTH,
+                   degree: int = 2) -> float:
+    """``theta``: tangent angle of the contour at the ring foot, from the axis ``z`` (deg).
+
+    Fits ``zeta(s)`` and ``z(s)`` by polynomials of degree ``degree`` in the arc length
+    ``s`` over the points within ``near_ring`` (R) of the foot (at least
+    ``degree + 1`` points) and takes their slopes at ``s = 0``; ``theta = 90 deg -
+    arctan(dz/dzeta)``. A flat disc gives 90, a catenoid ``arctan(sinh(d/a))``.
+    NaN for a contour of fewer than two points.
+    """
+    z = np.asarray(z, float)
+    zeta = np.asarray(zeta, float)
+    if len(z) < 2:
+        return math.nan
+    idx = contour.near_ring(z, zeta, near_ring, min_points=degree + 1)
+    s = contour.arclength(z, zeta)[idx]
+    deg = min(degree, len(idx) - 1)
+    dzeta = np.polyfit(s, zeta[idx], deg)[-2]
+    dz = np.polyfit(s, z[idx], deg)[-2]
+    # From the foot into the film zeta and z decrease; the outward tangent is (-dzeta, -dz).
+    return math.degrees(math.atan2(-dzeta, -dz))
+
+
+def ring_angle_series(spb: pd.DataFrame, near_ring: float = RING_ANGLE_LENGTH,
+                      degree: int = 2) -> pd.DataFrame:
+    """``theta(t)`` for every contour of ``spb``: columns ``step, tau, theta_deg``."""
+    rows = [(f.step, f.tau, ring_angle_deg(f.z, f.zeta, near_ring, degree))
+            for f in contour.frames(spb)]
+    return pd.DataFrame(rows, columns=["step", "tau", "theta_deg"])
+
+
+def axisymmetric_area(z: np.ndarray, zeta: np.ndarray, mirrored: bool = True) -> float:
+    """Area of the half surface of revolution of the contour, over ``pi R^2``.
+
+    ``pi * integral zeta ds`` (trapezoidal) is the hemicatenoid's share of the surface
+    of revolution of one contour; ``mirrored`` doubles it for the contour's image in
+    ``z -> -z`` (the other half of the hemicatenoid before the pinch, the bottom
+    piece after it).
+    """
+    z = np.asarray(z, float)
+    zeta = np.abs(np.asarray(zeta, float))
+    ds = np.hypot(np.diff(zeta), np.diff(z))
+    half = float(np.sum(0.5 * (zeta[1:] + zeta[:-1]) * ds))
+    return (2.0 if mirrored else 1.0) * half
+
+
+def axisymmetric_area_series(spb: pd.DataFrame, mirrored: bool = True) -> pd.DataFrame:
+    """:func:`axisymmetric_area` for every contour: columns ``step, tau, area_axisym``."""
+    rows = [(f.step, f.tau, axisymmetric_area(f.z, f.zeta, mirrored))
+            for f in contour.frames(spb)]
+    return pd.DataFrame(rows, columns=["step", "tau", "area_axisym"])

@@ -1,0 +1,112 @@
+"""The critical half-separation of the catenoid, from the lowest Hessian eigenvalue.
+
+Usage: ``python -m orchestrate.critical [--out runs/critical] [--edges 0.1 0.05 0.025]``
+(``make critical``; about a minute). For each mesh level the film (one eighth of the
+catenoid, mirrors x, y, z) is relaxed at a trial ``d/R`` on the stable branch and the
+lowest eigenvalue of the area Hessian is computed; ``d`` is *stable* when relaxation
+converges and the eigenvalue is positive. Bisection on that sign brackets the fold
+``d_c`` to ``--tol`` (default 1e-4 in d/R). Beyond the exact fold the start is the
+critical catenoid stretched in ``z``: when no discrete stable film exists there the
+relaxation does not converge (the neck runs away), which counts as unstable.
+
+Writes ``summary.json``: ``d_critical`` (finest mesh), ``d_critical_extrapolated``
+(Richardson, assuming O(h^2)), ``exact`` (0.6627434193) and ``table`` (per mesh level:
+edge, vertices, d_c, error, eigenvalues at the bracket, seconds).
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+import tempfile
+import time
+from pathlib import Path
+
+from orchestrate.catenoid import D_CRITICAL
+from orchestrate.paths import RUNS
+from orchestrate.render import render_scene
+from orchestrate.rundir import write_json
+from orchestrate.scene import scene_from_dict
+from orchestrate.static import relax_static
+
+log = logging.getLogger(__name__)
+
+
+def probe(d: float, edge: float, workdir: Path) -> dict:
+    """Relax the eighth catenoid at half-separation ``d`` (in R) and report stability."""
+    start = min(d, D_CRITICAL * (1 - 1e-9))
+    stretch = d / start - 1.0
+    scene = scene_from_dict({
+        "name": "critical_probe",
+        "geometry": {"half_separation": start},
+        "symmetry": {"mirrors": ["x", "y", "z"]},
+        "stretch": {"factor": stretch},
+        "mesh": {"edge": edge},
+        "relax": {"method": "hessian_seek", "tolerance": 1e-9, "max_iterations": 40},
+    }, workdir / "critical_probe.toml")
+    fe = workdir / "critical_probe.fe"
+    fe.write_text(render_scene(scene))
+    report = relax_static(scene, fe, None)
+    converged = report["status"] == "ok"
+    report["stable"] = bool(converged and report["lowest_eigenvalue"] > 0)
+    return report
+
+
+def critical_separation(edge: float, lo: float = 0.60, hi: float = 0.70, tol: float = 1e-4,
+                        workdir: Path | None = None) -> dict:
+    """Bisect ``[lo, hi]`` (stable at ``lo``, unstable at ``hi``) to ``tol`` in d/R."""
+    t0 = time.monotonic()
+    with tempfile.TemporaryDirectory() as tmp:
+        wd = Path(workdir or tmp)
+        low, high = probe(lo, edge, wd), probe(hi, edge, wd)
+        if not low["stable"] or high["stable"]:
+            raise RuntimeError(f"edge {edge}: [{lo}, {hi}] does not bracket the fold "
+                               f"(stable at lo: {low['stable']}, at hi: {high['stable']})")
+        while hi - lo > tol:
+            mid = 0.5 * (lo + hi)
+            r = probe(mid, edge, wd)
+            log.info("edge %g: d = %.6f %s (lowest eigenvalue %.4g)", edge, mid,
+                     "stable" if r["stable"] else "unstable", r.get("lowest_eigenvalue", math.nan))
+            if r["stable"]:
+                lo, low = mid, r
+            else:
+                hi, high = mid, r
+    d_c = 0.5 * (lo + hi)
+    return {"edge": edge, "vertices": low["vertices"], "d_critical": d_c,
+            "bracket": [lo, hi], "error": d_c - D_CRITICAL,
+            "eigenvalue_below": low["lowest_eigenvalue"],
+            "eigenvalue_above": high.get("lowest_eigenvalue"),
+            "seconds": time.monotonic() - t0}
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m orchestrate.critical", description=__doc__.split("\n")[0])
+    p.add_argument("--out", type=Path, default=RUNS / "critical")
+    p.add_argument("--edges", type=float, nargs="+", default=[0.1, 0.05, 0.025])
+    p.add_argument("--tol", type=float, default=1e-4)
+    args = p.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    table = [critical_separation(h, tol=args.tol) for h in sorted(args.edges, reverse=True)]
+    for row in table:
+        log.info("edge %.4f  vertices %5d  d_c %.5f  error %+.2e  (%.1f s)", row["edge"],
+                 row["vertices"], row["d_critical"], row["error"], row["seconds"])
+    fine, coarse = table[-1], table[-2] if len(table) > 1 else None
+    extrapolated = None
+    if coarse is not None:
+        ratio = (coarse["edge"] / fine["edge"]) ** 2
+        extrapolated = (ratio * fine["d_critical"] - coarse["d_critical"]) / (ratio - 1)
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_json(args.out / "summary.json", {
+        "d_critical": fine["d_critical"], "d_critical_extrapolated": extrapolated,
+        "exact": D_CRITICAL, "tolerance": args.tol, "table": table,
+        "method": "bisection on the sign of the lowest area-Hessian eigenvalue (hessian_normal, "
+                  "linear metric), eighth of the catenoid, stable-branch start",
+    })
+    print(f"d_critical = {fine['d_critical']:.5f} (exact {D_CRITICAL:.7f}); "
+          f"wrote {args.out / 'summary.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

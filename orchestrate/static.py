@@ -1,0 +1,86 @@
+"""Static solves: relax a film to a minimal surface and report it, with its stability.
+
+A scene without ``[friction]`` is static. With a ``[plate]`` the SPB slides freely on
+the plate face (the film then meets it at ``Psi = pi/2``). The film is relaxed
+(``relax.method`` sweeps) until one sweep changes no vertex by more than
+``relax.tolerance`` mean edge lengths and no ``cos Psi`` by more than
+``relax.tolerance``; the stretch, if declared, is applied first.
+
+``summary.json``: ``area_norm`` (whole-film area over ``2 pi R^2`` for a catenoid, over
+``pi R^2`` for a hemicatenoid), ``neck_radius`` (R), ``vertices``, ``facets``,
+``wall_s``, ``lowest_eigenvalue`` (of the area Hessian for normal motions, with
+Evolver's linear metric, so it approximates the Jacobi operator's eigenvalue in
+``1/R^2``; negative = unstable), and the exact catenoid's values for comparison.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+from orchestrate import measure
+from orchestrate.catenoid import D_CRITICAL, catenoid
+from orchestrate.dynamics import FilmDynamics, Session
+from orchestrate.render import render_scene, scene_domain
+from orchestrate.rundir import RunDir
+from orchestrate.scene import Scene
+
+
+def relax_static(scene: Scene, datafile: Path, log_path: Path | None,
+                 eigenvalue: bool = True) -> dict:
+    """Load ``datafile``, stretch, relax to the scene's tolerance; return the report."""
+    t0 = time.monotonic()
+    labels = scene_domain(scene).labels
+    session = Session(datafile, labels, log_path)
+    try:
+        surface = session.surface
+        if scene.plate is not None:
+            surface.fix_plate(False)
+        if scene.stretch.factor:
+            surface.stretch(scene.stretch.factor)
+        film = FilmDynamics(scene, session)
+        stats = film.relax(force_check=True, min_sweeps=2)
+        mesh = film.mesh
+        scale = measure.area_scale(scene.symmetry.mirrors, scene.plate is not None)
+        neck = (measure.neck_radius(mesh, film.chains) if scene.plate is not None
+                else measure.ring_neck_radius(mesh))
+        cmin, cmax = measure.cos_psi_range(film.contacts, mesh)
+        report = {
+            "status": "ok" if stats.residual <= scene.relax.tolerance else
+            f"not converged: residual {stats.residual:.3g} > {scene.relax.tolerance:g} "
+            f"after {stats.iterations} sweeps",
+            "area_norm": mesh.area() * scale,
+            "neck_radius": neck,
+            "vertices": len(mesh.points), "facets": len(mesh.faces),
+            "relax_iterations": stats.iterations, "relax_residual": stats.residual,
+            "relax_method": scene.relax.method,
+            "half_separation": surface.scalar("zring"),
+            "cos_psi_min": cmin, "cos_psi_max": cmax,
+            "edge": scene.mesh.edge,
+        }
+        if eigenvalue:
+            report["lowest_eigenvalue"] = surface.lowest_eigenvalue()
+        report["evolver_cpu_s"] = session.evolver.cpu_seconds()
+    finally:
+        session.close()
+    d = report["half_separation"]
+    if 0 < d <= D_CRITICAL:
+        exact = catenoid(d, scene.geometry.branch)
+        report["exact_area_norm"] = exact.area_norm
+        report["exact_neck_radius"] = exact.neck_radius
+    report["wall_s"] = time.monotonic() - t0
+    return report
+
+
+def run_static(scene: Scene, rd: RunDir) -> dict:
+    """``python -m orchestrate run`` for a static scene: writes ``summary.json``."""
+    rd.write_text("film.fe", scene.datafile.read_text() if scene.datafile else render_scene(scene))
+    report = relax_static(scene, rd.file("film.fe"), rd.file("evolver.log"))
+    report["scene"] = scene.name
+    rd.write_json("summary.json", report)
+    return report
+
+
+def relative_error(value: float, exact: float) -> float:
+    return abs(value - exact) / abs(exact) if exact else math.nan

@@ -1,0 +1,95 @@
+"""Reading run directories; every error names the file at fault."""
+
+from __future__ import annotations
+
+import json
+from fractions import Fraction
+
+import pytest
+
+from analysis.load import RunError, load_run
+
+
+def test_loads_the_sample_run(sample_run):
+    run = load_run(sample_run)
+    assert run.n == Fraction(2, 3) and run.n_label == "2/3" and run.pinched
+    assert run.scene["plate"]["thickness"] == 0.008
+    for table in (run.timeseries, run.spb, run.snapshots):
+        assert "tau" in table and not table.empty
+    ts = run.timeseries
+    assert (ts["tau"] == ts["t_minus_tp"] / run.time_unit).all()
+    assert set(ts["phase"]) == {"collapse", "post_pinch"}
+    assert ts.loc[ts["phase"] == "post_pinch", "neck_radius"].isna().all()
+    row = run.nearest_snapshot(0.0)
+    assert abs(row["tau"]) < 0.01
+    snap = run.snapshot(int(row["step"]))
+    assert snap.points.shape[1] == 3
+
+
+def test_time_unit_rescales_tau(run_copy):
+    s = json.loads((run_copy / "summary.json").read_text())
+    s["time_unit"] = 2.0
+    (run_copy / "summary.json").write_text(json.dumps(s))
+    run = load_run(run_copy)
+    assert (run.timeseries["tau"] == run.timeseries["t_minus_tp"] / 2.0).all()
+
+
+@pytest.mark.parametrize("name", ["summary.json", "scene.toml", "timeseries.csv", "spb.csv",
+                                  "snapshots.csv"])
+def test_missing_file_is_named(run_copy, name):
+    (run_copy / name).unlink()
+    with pytest.raises(RunError, match="missing") as err:
+        load_run(run_copy)
+    assert str(run_copy / name) in str(err.value)
+
+
+def test_malformed_files_are_named(run_copy):
+    (run_copy / "summary.json").write_text("{not json")
+    with pytest.raises(RunError, match="summary.json: cannot read JSON"):
+        load_run(run_copy)
+
+
+def test_missing_key_and_column_are_named(run_copy):
+    s = json.loads((run_copy / "summary.json").read_text())
+    del s["time_unit"]
+    (run_copy / "summary.json").write_text(json.dumps(s))
+    with pytest.raises(RunError, match="summary.json: missing key.*time_unit"):
+        load_run(run_copy)
+
+
+def test_missing_column_is_named(run_copy):
+    lines = (run_copy / "spb.csv").read_text().splitlines()
+    lines[0] = lines[0].replace("zeta", "xi")
+    (run_copy / "spb.csv").write_text("\n".join(lines) + "\n")
+    with pytest.raises(RunError, match=r"spb.csv: missing column\(s\) zeta"):
+        load_run(run_copy)
+
+
+def test_non_numeric_cell_is_named(run_copy):
+    lines = (run_copy / "timeseries.csv").read_text().splitlines()
+    cells = lines[3].split(",")
+    cells[5] = "oops"
+    lines[3] = ",".join(cells)
+    (run_copy / "timeseries.csv").write_text("\n".join(lines) + "\n")
+    with pytest.raises(RunError, match="timeseries.csv: column 'area_norm', data row 3"):
+        load_run(run_copy)
+
+
+def test_bad_exponent_and_missing_snapshot(run_copy):
+    s = json.loads((run_copy / "summary.json").read_text())
+    (run_copy / "summary.json").write_text(json.dumps({**s, "n": "two thirds"}))
+    with pytest.raises(RunError, match="summary.json: cannot read the friction exponent"):
+        load_run(run_copy)
+    (run_copy / "summary.json").write_text(json.dumps(s))
+    run = load_run(run_copy)
+    step = int(run.snapshots["step"].iloc[0])
+    run.snapshot_file(step).unlink()
+    with pytest.raises(RunError, match="snapshot listed in snapshots.csv is missing"):
+        run.snapshot(step)
+    with pytest.raises(KeyError, match="no snapshot at step 1"):
+        run.snapshot_file(1)
+
+
+def test_not_a_directory(tmp_path):
+    with pytest.raises(RunError, match="not a run directory"):
+        load_run(tmp_path / "nope")

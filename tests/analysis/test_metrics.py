@@ -1,0 +1,116 @@
+"""Neck speed, ring angle and axisymmetric area against analytic answers."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis import metrics
+from analysis.units import A_C
+
+
+def catenary(a: float, n: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """Contour zeta = a cosh(z/a) from the ring (zeta = 1) to the neck, and d."""
+    d = a * math.acosh(1 / a)
+    z = np.linspace(d, 0.0, n)
+    return z, a * np.cosh(z / a), d
+
+
+# --- derivative -------------------------------------------------------------------
+
+def test_derivative_exact_for_a_quadratic_on_nonuniform_samples():
+    rng = np.random.default_rng(0)
+    t = np.sort(rng.uniform(-1, 1, 50))
+    y = 3 - 2 * t + 0.7 * t ** 2
+    for half_width in (None, 0.1, 0.5):
+        np.testing.assert_allclose(metrics.local_poly_derivative(t, y, half_width),
+                                   -2 + 1.4 * t, atol=1e-10)
+
+
+def test_derivative_of_noisy_samples_within_stated_tolerance():
+    """sin(2 pi t) at 400 random times in [0, 1], Gaussian noise sigma = 1e-3,
+    window half-width 0.05: error below 1.5 % of the derivative's amplitude (2 pi)
+    away from the ends, below 3 % at the (one-sided) ends, rms below 0.6 %."""
+    rng = np.random.default_rng(1)
+    t = np.sort(rng.uniform(0, 1, 400))
+    y = np.sin(2 * np.pi * t) + rng.normal(0, 1e-3, t.size)
+    exact = 2 * np.pi * np.cos(2 * np.pi * t)
+    err = (metrics.local_poly_derivative(t, y, half_width=0.05) - exact) / (2 * np.pi)
+    inner = (t > 0.05) & (t < 0.95)
+    assert np.abs(err[inner]).max() < 0.015
+    assert np.abs(err).max() < 0.03
+    assert np.sqrt(np.mean(err ** 2)) < 0.006
+    # The one-step backward difference is useless at this noise level.
+    backward = np.diff(y) / np.diff(t)
+    assert np.abs(backward - exact[1:]).max() / (2 * np.pi) > 0.1
+
+
+def test_derivative_skips_nan_and_rejects_unsorted():
+    t = np.linspace(0, 1, 20)
+    y = t ** 2
+    y[5] = np.nan
+    d = metrics.local_poly_derivative(t, y, 0.2)
+    assert np.isnan(d[5])
+    np.testing.assert_allclose(np.delete(d, 5), np.delete(2 * t, 5), atol=1e-10)
+    with pytest.raises(ValueError, match="increasing"):
+        metrics.local_poly_derivative(t[::-1], y, 0.2)
+
+
+def test_neck_speed_of_a_linear_collapse_is_minus_v0():
+    tau = np.linspace(-1, 0, 101)
+    ts = pd.DataFrame({"tau": tau, "neck_radius": 0.3 - 1.0 * (tau + 1) * 0.3})
+    np.testing.assert_allclose(metrics.neck_speed(ts), -0.3, atol=1e-10)
+
+
+def test_neck_radius_rn():
+    assert metrics.neck_radius_rn(A_C) == pytest.approx(1.0)
+    np.testing.assert_allclose(metrics.neck_radius_rn(np.array([0.0, A_C / 2])), [0, 0.5])
+
+
+# --- ring angle -------------------------------------------------------------------
+
+@pytest.mark.parametrize("a", [A_C, 0.6, 0.7])
+@pytest.mark.parametrize("n", [15, 60, 400])
+def test_ring_angle_of_a_catenary(a, n):
+    """theta = arctan(sinh(d/a)): within 0.2 deg at the default window (0.15 R; the
+    bias of a quadratic over the window, ~0.13 deg), within 0.03 deg over 0.05 R."""
+    z, zeta, d = catenary(a, n)
+    exact = math.degrees(math.atan(math.sinh(d / a)))
+    assert metrics.ring_angle_deg(z, zeta) == pytest.approx(exact, abs=0.2)
+    if n >= 60:
+        assert metrics.ring_angle_deg(z, zeta, near_ring=0.05) == pytest.approx(exact, abs=0.03)
+
+
+def test_ring_angle_of_a_flat_disc_and_a_cone():
+    zeta = np.linspace(1, 0, 11)
+    assert metrics.ring_angle_deg(np.full(11, 0.4), zeta) == pytest.approx(90.0)
+    z = 0.4 - (1 - zeta) / math.tan(math.radians(35))
+    assert metrics.ring_angle_deg(z, zeta) == pytest.approx(35.0)
+
+
+def test_ring_angle_series_on_the_sample_run_matches_the_recorded_column(sample_run):
+    from analysis.load import load_run
+
+    run = load_run(sample_run)
+    th = metrics.ring_angle_series(run.spb).merge(run.timeseries, on="step")
+    np.testing.assert_allclose(th["theta_deg"], th["theta_ring_deg"], atol=1e-6)
+
+
+# --- axisymmetric area --------------------------------------------------------------
+
+@pytest.mark.parametrize("x", [0.8, 1.0, 1.1996786403])
+def test_axisymmetric_area_of_a_catenoid(x):
+    """x sech^2 x + tanh x (brief section 4), to O(h^2) in the contour spacing."""
+    a = 1 / math.cosh(x)
+    z, zeta, _ = catenary(a, 2000)
+    exact = x / math.cosh(x) ** 2 + math.tanh(x)
+    assert metrics.axisymmetric_area(z, zeta) == pytest.approx(exact, rel=1e-6)
+
+
+def test_axisymmetric_area_of_two_half_discs():
+    zeta = np.linspace(1, 0, 5)
+    assert metrics.axisymmetric_area(np.full(5, 0.3), zeta) == pytest.approx(1.0)
+    assert metrics.axisymmetric_area(np.full(5, 0.3), zeta, mirrored=False) == pytest.approx(0.5)

@@ -1,0 +1,49 @@
+"""Shared test fixtures.
+
+Tests under ``tests/evolver/`` drive the real Surface Evolver binary
+(``evolver/bin/evolver`` or ``$EVOLVER``); ``make test`` builds it first. Without
+the binary they are skipped with a message saying how to get it.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from orchestrate.paths import evolver_binary
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def pytest_collection_modifyitems(config, items):
+    binary = evolver_binary()
+    have = binary.is_file() and os.access(binary, os.X_OK)
+    skip = pytest.mark.skip(reason=f"no Evolver binary at {binary} (run `make evolver`)")
+    for item in items:
+        if "/tests/evolver/" in str(item.fspath) or "/tests/stress/" in str(item.fspath):
+            item.add_marker(pytest.mark.evolver)
+        if "evolver" in item.keywords and not have:
+            item.add_marker(skip)
+
+
+@pytest.fixture
+def scene_file(tmp_path):
+    """Write a scene TOML text to a file and return its path."""
+    def write(text: str, name: str = "scene.toml") -> Path:
+        p = tmp_path / name
+        p.write_text(text)
+        return p
+    return write
+
+
+@pytest.fixture(scope="session", autouse=True)
+def no_leftover_evolvers():
+    """Fail the session if an Evolver started by the tests is still running."""
+    yield
+    me = str(os.getpid())
+    out = subprocess.run(["ps", "-eo", "pid,ppid,comm"], capture_output=True, text=True).stdout
+    left = [ln for ln in out.splitlines()[1:] if ln.split()[-1] == "evolver" and ln.split()[1] == me]
+    assert not left, f"Evolver processes outlived the tests: {left}"
