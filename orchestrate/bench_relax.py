@@ -11,10 +11,13 @@ Usage: ``python -m orchestrate.bench_relax [--out runs/bench] [--tol 1e-7]``
 Methods: plain gradient descent ``g`` (in units of 10 iterations), conjugate gradient
 ``cg`` (same), ``hessian`` (Newton with normal motions), ``hessian_seek`` (Newton with a
 line search), and ``g10+hessian`` (10 gradient steps, then Newton). Each method is
-timed until the area is within ``--tol`` (relative) of the converged area, or a cap of
-20 000 g iterations / 100 Newton steps; the largest ``cos Psi`` error against the
-Newton-converged film is reported at that point (area is a poor convergence test:
-brief section 6). CPU seconds are the Evolver process's time on CPU.
+timed until the area is within ``--tol`` (relative) of the film that method converges
+to, and, after the SPB step, until ``cos Psi`` is within ``--cos-tol`` of it (area is a
+poor convergence test: brief section 6); caps: 20 000 g iterations, 100 Newton steps.
+The film a method converges to: Newton for normal motions for ``hessian`` and
+``hessian_seek`` (after the first 10 g steps for ``g10+hessian``), full Newton (all
+coordinates) for ``g`` and ``cg``. CPU seconds: the Evolver process's time on CPU during
+the relaxation commands only.
 Writes ``relax.csv`` and ``relax.png``.
 """
 
@@ -54,8 +57,7 @@ def _scene(kind: str, edge: float, path: Path):
 
 
 def _prepare(kind: str, edge: float, workdir: Path):
-    """Start Evolver at the situation to relax from; return (evolver, surface, scene,
-    reference area, reference cos Psi or None)."""
+    """A function that starts Evolver at the situation to relax from."""
     scene = _scene(kind, edge, workdir / f"{kind}.toml")
     fe = workdir / f"{kind}_{edge}.fe"
     fe.write_text(render_scene(scene))
@@ -86,14 +88,7 @@ def _prepare(kind: str, edge: float, workdir: Path):
             s.set_positions(mesh.ids[idx], target, axes="xz")
         return ev, s
 
-    # reference: the same start relaxed with many Newton steps
-    ev, s = start()
-    for _ in range(8):
-        s.relax_sweep("hessian")
-    ref_area = s.area()
-    ref_cos = _cos(s) if kind == "spb_step" else None
-    ev.close()
-    return start, ref_area, ref_cos
+    return start
 
 
 def _cos(s: Surface) -> np.ndarray:
@@ -101,47 +96,74 @@ def _cos(s: Surface) -> np.ndarray:
     return np.concatenate([c.cos_psi for c in contact_angles(mesh, spb_chains(mesh))])
 
 
-def time_method(start, method: str, ref_area: float, ref_cos, tol: float) -> dict:
+def _unit(ev: Evolver, s: Surface, method: str, done: int) -> int:
+    """One unit of relaxation by ``method``; returns the iterations it made."""
+    if method in ("g", "cg") or (method == "g10+hessian" and done == 0):
+        ev.run("quiet on; g 10; quiet off")
+        return 10
+    s.relax_sweep("hessian_seek" if method == "hessian_seek" else "hessian")
+    return 1
+
+
+def reference(start, method: str, with_cos: bool) -> tuple[float, np.ndarray | None]:
+    """The film ``method`` converges to: Newton steps for normal motions after its own
+    first unit (g10+hessian), or full Newton steps (all coordinates) for g and cg, whose
+    fixed point is the discrete minimum over tangential positions too."""
     ev, s = start()
-    cpu0, wall0 = ev.cpu_seconds(), time.monotonic()
-    units, sweeps = 0, 0
-    reached = False
+    if method == "g10+hessian":
+        _unit(ev, s, method, 0)
+    if method in ("g", "cg"):
+        ev.run("hessian_normal off")
+    for _ in range(8):
+        s.relax_sweep("hessian")
+    ev.run("hessian_normal on")
+    area = s.area()
+    cos = _cos(s) if with_cos else None
+    ev.close()
+    return area, cos
+
+
+def time_method(start, method: str, tol: float, cos_tol: float, with_cos: bool) -> dict:
+    """CPU seconds (Evolver's, relaxation only) until the area is within ``tol`` of the
+    method's own converged film, and (``with_cos``) until ``cos Psi`` is within
+    ``cos_tol`` of it."""
+    ref_area, ref_cos = reference(start, method, with_cos)
+    ev, s = start()
     if method == "cg":
         ev.run("conj_grad on")
-    while True:
-        if method in ("g", "cg"):
-            ev.run("quiet on; g 10; quiet off")
-            sweeps += 10
-            cap = sweeps >= 20000
-        elif method == "g10+hessian" and units == 0:
-            ev.run("quiet on; g 10; quiet off")
-            sweeps += 10
-            cap = False
-        else:
-            s.relax_sweep("hessian_seek" if method == "hessian_seek" else "hessian")
-            sweeps += 1
-            cap = units > 100
-        units += 1
+    cpu = wall = 0.0
+    its = done = 0
+    out = {"method": method, "area_reached": False, "cos_reached": not with_cos,
+           "area_cpu_s": None, "area_iterations": None, "cos_cpu_s": None,
+           "cos_iterations": None}
+    cap = 20000 if method in ("g", "cg") else 100
+    while its < cap and not (out["area_reached"] and out["cos_reached"]):
+        c0, w0 = ev.cpu_seconds(), time.monotonic()
+        its += _unit(ev, s, method, done)
+        cpu += ev.cpu_seconds() - c0
+        wall += time.monotonic() - w0
+        done += 1
         err = abs(s.area() - ref_area) / ref_area
-        if err < tol:
-            reached = True
-            break
-        if cap:
-            break
-    cpu = ev.cpu_seconds() - cpu0
-    wall = time.monotonic() - wall0
-    cos_err = float(np.max(np.abs(_cos(s) - ref_cos))) if ref_cos is not None else 0.0
-    vertices = int(s.scalar("vertex_count"))
+        if not out["area_reached"] and err < tol:
+            out.update(area_reached=True, area_cpu_s=cpu, area_iterations=its, area_wall_s=wall)
+            if with_cos:
+                out["cos_error_at_area"] = float(np.max(np.abs(_cos(s) - ref_cos)))
+        if with_cos and not out["cos_reached"]:
+            if float(np.max(np.abs(_cos(s) - ref_cos))) < cos_tol:
+                out.update(cos_reached=True, cos_cpu_s=cpu, cos_iterations=its)
+    out["vertices"] = int(s.scalar("vertex_count"))
+    out["iterations"] = its
+    out["area_error"] = err
     ev.close()
-    return {"method": method, "iterations": sweeps, "reached": reached, "cpu_s": cpu,
-            "wall_s": wall, "area_error": err, "cos_psi_error": cos_err, "vertices": vertices}
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m orchestrate.bench_relax",
                                 description=__doc__.split("\n")[0])
     p.add_argument("--out", type=Path, default=RUNS / "bench")
-    p.add_argument("--tol", type=float, default=1e-7)
+    p.add_argument("--tol", type=float, default=1e-7, help="relative area tolerance")
+    p.add_argument("--cos-tol", type=float, default=1e-6, help="cos(Psi) tolerance (spb_step)")
     p.add_argument("--edges", type=float, nargs="+", default=[0.1, 0.07, 0.05, 0.035, 0.025])
     p.add_argument("--methods", nargs="+", default=list(METHODS))
     args = p.parse_args(argv)
@@ -150,22 +172,28 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for kind in ("stretch", "spb_step"):
             for edge in args.edges:
-                start, ref_area, ref_cos = _prepare(kind, edge, Path(tmp))
+                start = _prepare(kind, edge, Path(tmp))
                 for method in args.methods:
-                    r = time_method(start, method, ref_area, ref_cos, args.tol)
+                    r = time_method(start, method, args.tol, args.cos_tol, kind == "spb_step")
                     r.update(situation=kind, edge=edge)
-                    log.info("%-8s edge %.3f %5d vertices  %-12s %6d its  %8.3f cpu s  %s",
-                             kind, edge, r["vertices"], method, r["iterations"], r["cpu_s"],
-                             "ok" if r["reached"] else f"not reached (err {r['area_error']:.1e})")
+                    log.info("%-8s edge %.3f %5d vertices  %-12s area: %s  cos(Psi): %s",
+                             kind, edge, r["vertices"], method,
+                             _fmt(r["area_cpu_s"], r["area_iterations"]),
+                             _fmt(r["cos_cpu_s"], r["cos_iterations"]) if kind == "spb_step"
+                             else "-")
                     rows.append(r)
     args.out.mkdir(parents=True, exist_ok=True)
-    cols = ["situation", "method", "edge", "vertices", "iterations", "reached", "cpu_s", "wall_s",
-            "area_error", "cos_psi_error"]
+    cols = ["situation", "method", "edge", "vertices", "area_reached", "area_iterations",
+            "area_cpu_s", "cos_reached", "cos_iterations", "cos_cpu_s", "cos_error_at_area"]
     write_atomic(args.out / "relax.csv", ",".join(cols) + "\n" + "".join(
-        ",".join(str(r[c]) for c in cols) + "\n" for r in rows))
+        ",".join("" if r.get(c) is None else str(r.get(c)) for c in cols) + "\n" for r in rows))
     _plot(rows, args.out / "relax.png", args.tol)
     print(f"wrote {args.out / 'relax.csv'} and {args.out / 'relax.png'}")
     return 0
+
+
+def _fmt(cpu: float | None, its: int | None) -> str:
+    return "not reached" if cpu is None else f"{its:6d} its {cpu:8.4f} cpu s"
 
 
 def _plot(rows: list[dict], path: Path, tol: float) -> None:
@@ -180,18 +208,17 @@ def _plot(rows: list[dict], path: Path, tol: float) -> None:
             pts = [r for r in rows if r["situation"] == kind and r["method"] == method]
             if not pts:
                 continue
-            x = [r["vertices"] for r in pts]
-            y = [r["cpu_s"] for r in pts]
-            line, = ax.loglog(x, y, "o-", label=method)
-            for r in pts:
-                if not r["reached"]:
-                    ax.plot(r["vertices"], r["cpu_s"], "x", color=line.get_color(), ms=10)
+            key = "area_cpu_s" if kind == "stretch" else "cos_cpu_s"
+            ok = [r for r in pts if r[key] is not None]
+            if ok:
+                ax.loglog([r["vertices"] for r in ok], [max(r[key], 1e-5) for r in ok], "o-",
+                          label=method)
         ax.set_xlabel("vertices")
-        ax.set_title({"stretch": "catenoid stretched 0.62 -> 0.65 R",
-                      "spb_step": "hemicatenoid after one SPB step"}[kind])
+        ax.set_title({"stretch": f"catenoid stretched 0.62 -> 0.65 R: area to {tol:g}",
+                      "spb_step": "after one SPB step: cos(Psi) to 1e-6"}[kind], fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].set_ylabel(f"Evolver CPU seconds to relative area error {tol:g}")
-    axes[1].legend(title="x: cap reached first", fontsize=8)
+    axes[0].set_ylabel("Evolver CPU seconds (relaxation only)")
+    axes[1].legend(title="missing: cap reached first", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)

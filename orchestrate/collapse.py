@@ -130,8 +130,9 @@ class Collapse:
             "step": s.step, "t": s.tau * self.unit, "t_minus_tp": self._since_pinch(s.tau),
             "dt": (result.dt if result else 0.0) * self.unit, "phase": s.phase,
             "area_norm": mesh.area() * self.scale,
-            "area_axisym_norm": measure.axisymmetric_area(
-                mesh, f.chains, "z" in sc.symmetry.mirrors and s.phase == "collapse"),
+            # after the pinch the film below z = 0 is still the mirror image of this one
+            "area_axisym_norm": measure.axisymmetric_area(mesh, f.chains,
+                                                          "z" in sc.symmetry.mirrors),
             "neck_radius": neck, "neck_speed": speed,
             "theta_ring_deg": measure.ring_angle_deg(mesh, f.chains),
             "cos_psi_min": cmin, "cos_psi_max": cmax,

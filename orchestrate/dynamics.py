@@ -25,7 +25,8 @@ from orchestrate.contact import ContactAngles, contact_angles
 from orchestrate.driver import Evolver
 from orchestrate.friction import FrictionLaw
 from orchestrate.mesh import MIRROR_NORMALS, Mesh
-from orchestrate.remesh import RemeshCounts, carry_along, local_edge_length
+from orchestrate.remesh import (RemeshCounts, carry_along, local_edge_length,
+                                place_new_spb_vertices)
 from orchestrate.scene import Scene
 from orchestrate.spb import SpbChain, spb_chains
 from orchestrate.surface import EXPECTED_WARNINGS, Surface
@@ -172,11 +173,17 @@ class FilmDynamics:
         """Mesh maintenance (see :mod:`orchestrate.remesh`), then relax."""
         s, m = self.surface, self.scene.mesh
         has_plate = self.scene.plate is not None
+        old_spb = {int(self.mesh.ids[i]) for ch in self.chains for i in ch.vertices}
         if has_plate:
             s.fix_plate(False)  # so that short SPB edges merge too
         refined, deleted = s.remesh_edges(m.edge_min, m.edge_max, m.needle)
         if has_plate:
             s.fix_plate(True)
+            if refined:
+                self.refresh()
+                idx, where = place_new_spb_vertices(self.mesh, self.chains, old_spb)
+                if len(idx):
+                    s.set_positions(self.mesh.ids[idx], where, axes="xz")
         swapped, averaged = s.smooth(average=True)
         sweeps = self.relax_stats.iterations
         self.relax(counts_as_step=False)

@@ -87,3 +87,52 @@ def local_edge_length(mesh: Mesh, vertices: np.ndarray) -> np.ndarray:
     np.minimum.at(shortest, mesh.edges[:, 0], lengths)
     np.minimum.at(shortest, mesh.edges[:, 1], lengths)
     return shortest[vertices]
+
+
+def place_new_spb_vertices(mesh: Mesh, chains: list, old_ids: set[int]) -> tuple[np.ndarray,
+                                                                               np.ndarray]:
+    """Where SPB vertices added by refinement belong on the smooth SPB curve.
+
+    Refining an SPB edge puts the new vertex at the chord's midpoint, a distance
+    ``h^2 kappa / 8`` inside the curve, which shows as a kink in ``Psi``. The midpoint
+    of the cubic through the four surrounding old vertices (chord-length parameter;
+    ``(-P0 + 9 P1 + 9 P2 - P3) / 16`` for equal spacing) is on the curve to ``O(h^4)``;
+    next to a chain end the quadratic through three old vertices is used (``O(h^3)``).
+    Returns (mesh indices, positions) of the vertices to move.
+    """
+    moves_i, moves_p = [], []
+    for ch in chains:
+        v = ch.vertices
+        p = mesh.points[v]
+        new = np.array([int(mesh.ids[i]) not in old_ids and mesh.ring[i] == 0 for i in v])
+        for k in np.flatnonzero(new):
+            if k == 0 or k == len(v) - 1 or new[k - 1] or new[k + 1]:
+                continue
+            p1, p2 = p[k - 1], p[k + 1]
+            p0 = _neighbour(p, k - 2, new)
+            p3 = _neighbour(p, k + 2, new)
+            nodes = [q for q in (p0, p1, p2, p3) if q is not None]
+            if len(nodes) < 3:
+                continue
+            target = _midway(np.array(nodes), 0 if p0 is None else 1)
+            target[1] = p[k, 1]  # stay on the plate
+            moves_i.append(v[k])
+            moves_p.append(target)
+    return np.array(moves_i, int), np.array(moves_p).reshape(-1, 3)
+
+
+def _midway(nodes: np.ndarray, j: int) -> np.ndarray:
+    """Lagrange interpolation through ``nodes`` in chord length, at the middle of the
+    chord from node ``j`` to node ``j + 1``."""
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(nodes, axis=0), axis=1))])
+    at = 0.5 * (s[j] + s[j + 1])
+    out = np.zeros(3)
+    for i in range(len(nodes)):
+        w = np.prod([(at - s[m]) / (s[i] - s[m]) for m in range(len(nodes)) if m != i])
+        out += w * nodes[i]
+    return out
+
+
+def _neighbour(p: np.ndarray, k: int, new: np.ndarray) -> np.ndarray | None:
+    """Chain vertex ``k`` if it exists and is not new itself."""
+    return p[k] if 0 <= k < len(p) and not new[k] else None

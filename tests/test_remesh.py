@@ -1,0 +1,46 @@
+"""Mesh maintenance helpers: carry-along and placing new SPB vertices on the curve."""
+
+import numpy as np
+
+from orchestrate.catenoid import catenoid
+from orchestrate.mesh import Domain, catenoid_mesh
+from orchestrate.remesh import carry_along, place_new_spb_vertices
+from orchestrate.spb import spb_chains
+
+
+def test_new_spb_vertex_goes_back_onto_a_circle():
+    # An SPB along a circle of radius 0.5 in the plate; one vertex at a chord midpoint.
+    mesh = catenoid_mesh(catenoid(0.6), Domain(frozenset("xz"), 0.004), 0.1)
+    (chain,) = spb_chains(mesh)
+    v = chain.vertices
+    angles = np.linspace(0.2, 1.2, len(v))
+    mesh.points[v, 0] = 0.5 * np.cos(angles)
+    mesh.points[v, 2] = 0.5 * np.sin(angles)
+    k = len(v) // 2
+    # as after refining an edge: old vertices equally spaced, the new one halfway
+    step = angles[1] - angles[0]
+    angles[k:] -= 0.5 * step
+    angles[k] = 0.5 * (angles[k - 1] + angles[k + 1])
+    mesh.points[v, 0] = 0.5 * np.cos(angles)
+    mesh.points[v, 2] = 0.5 * np.sin(angles)
+    exact = mesh.points[v[k]].copy()
+    mesh.points[v[k]] = 0.5 * (mesh.points[v[k - 1]] + mesh.points[v[k + 1]])
+    old = {int(mesh.ids[i]) for i in v if i != v[k]}
+    idx, pos = place_new_spb_vertices(mesh, [chain], old)
+    assert list(idx) == [v[k]]
+    chord_error = np.linalg.norm(mesh.points[v[k]] - exact)
+    assert np.linalg.norm(pos[0] - exact) < 0.05 * chord_error  # O(h^4) vs O(h^2)
+    assert pos[0][1] == mesh.points[v[k], 1]  # stays on the plate
+
+
+def test_carry_along_respects_mirrors_and_decays():
+    mesh = catenoid_mesh(catenoid(0.6), Domain(frozenset("xz"), 0.004), 0.1)
+    (chain,) = spb_chains(mesh)
+    disp = np.zeros((len(chain.vertices), 3))
+    disp[:, 0] = -0.01  # every SPB vertex moves towards the axis
+    c = carry_along(mesh, chain.vertices, disp, 0.2)
+    assert len(c.index) > 0
+    on_z = mesh.on_constraint("mirror_z")[c.index]
+    assert np.all(c.displacement[on_z, 2] == 0)  # mirror z vertices stay on z = 0
+    mags = np.linalg.norm(c.displacement, axis=1)
+    assert mags.max() <= 0.01 + 1e-15 and mags.min() > 0
