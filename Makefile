@@ -22,7 +22,7 @@ FIG8 := hemicatenoid_n1_s5 hemicatenoid_n23_s5 hemicatenoid_n12_s5
 
 .PHONY: help setup venv evolver demo test test-fast physics stress check render run \
         figures figures-quick fig6 fig7 fig8 table1 movie critical bench-relax accuracy \
-        bench clean clobber
+        bench sweep clean clobber
 
 help: ## list the targets
 	@grep -hE '^[a-zA-Z0-9_.-]+:.*## ' $(MAKEFILE_LIST) | \
@@ -111,6 +111,9 @@ figures: fig6 fig7 fig8 table1 $(foreach s,$(PAPER),runs/$(s)/.complete) ## ever
 figures-quick: $(FIGQ)/fig6.png $(FIGQ)/fig7.png $(FIGQ)/fig8.png $(FIGQ)/table1.csv ## every figure from the quick scenes, into runs/figures-quick/
 
 # -- studies and benchmarks ---------------------------------------------------------------
+sweep: setup ## run a parameter sweep (SWEEP=file.toml; WORKERS=n) into runs/<name>/
+	$(PY) -m orchestrate sweep $(SWEEP) $(if $(WORKERS),--workers $(WORKERS))
+
 critical: runs/critical/summary.json ## critical half-separation d_c by bisection on the Hessian
 runs/critical/summary.json: $(CODE) | setup
 	$(PY) -m orchestrate.critical --out $(@D)

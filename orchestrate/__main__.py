@@ -1,10 +1,12 @@
-"""Command line: ``python -m orchestrate {render,check,run} SCENE.toml [options]``.
+"""Command line: ``python -m orchestrate {render,check,run,sweep} FILE.toml [options]``.
 
 * ``render SCENE [-o FILE]``: write the scene's initial ``.fe`` (for hand editing);
 * ``check SCENE``: validate the scene and print it resolved (every default filled in);
 * ``run SCENE [--out DIR] [--force | --resume] [--datafile FE] [--quiet]``: run it into
   ``runs/<name>/`` (or DIR); a static scene writes ``summary.json`` only, a dynamic
-  one the whole run directory (see ``orchestrate.rundir``).
+  one the whole run directory (see ``orchestrate.rundir``);
+* ``sweep SWEEP [--out DIR] [--workers N | --scheduler ADDRESS] [--dry-run]``: run a
+  parameter sweep, every case a run directory (see ``orchestrate.sweep``).
 
 Errors are one short message on stderr (exit code 2 for bad input, 1 for a failed
 run); the full traceback and Evolver's transcript are in the run directory's logs.
@@ -20,6 +22,7 @@ import traceback
 from pathlib import Path
 
 from orchestrate import paths
+from orchestrate import sweep
 from orchestrate.driver import EvolverError
 from orchestrate.render import render_scene
 from orchestrate.rundir import RunDir, RunDirError, meta, now
@@ -44,12 +47,15 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--resume", action="store_true", help="continue from the last checkpoint")
     run.add_argument("--datafile", type=Path, help="run this (hand-edited) .fe instead")
     run.add_argument("--quiet", action="store_true", help="no progress line")
+    sweep.add_arguments(sub.add_parser("sweep", help="run a parameter sweep"))
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s", stream=sys.stderr)
+    if args.command == "sweep":
+        return sweep.main(args)
     try:
         scene = load_scene(args.scene)
         if getattr(args, "datafile", None):
@@ -104,6 +110,8 @@ def _run(scene, args) -> int:
         info["end"] = now()
         rd.write_json("meta.json", info)
         print(f"{scene.name}: {summary['status']} -> {rd.path}", file=sys.stderr)
+        if summary["status"].startswith("interrupted"):
+            return 130
         return 0 if summary["status"].startswith(("ok", "settled", "stopped")) else 1
     except KeyboardInterrupt:
         print(f"\ninterrupted; partial outputs kept in {rd.path} (resume with --resume)",

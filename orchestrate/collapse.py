@@ -12,13 +12,17 @@ from __future__ import annotations
 import dataclasses
 import logging
 import math
+import signal
+import threading
 import time
 from pathlib import Path
 
 import numpy as np
 
 from orchestrate import measure
+from orchestrate.driver import EvolverError
 from orchestrate.dynamics import FilmDynamics, LoopState, Session
+from orchestrate.health import REMEDY, check, check_step
 from orchestrate.integrators import StepResult, make_integrator
 from orchestrate.pinch import cut_at_neck, zip_ribbon
 from orchestrate.progress import Progress
@@ -33,7 +37,8 @@ COLUMNS = ["step", "t", "t_minus_tp", "dt", "phase", "area_norm", "area_axisym_n
            "neck_radius", "neck_speed", "theta_ring_deg", "cos_psi_min", "cos_psi_max",
            "spb_length", "vertices", "facets", "relax_iterations", "relax_residual",
            "refined", "deleted", "swapped", "carried", "clamped", "rejected", "area_change",
-           "area_change_predicted", "wall_s"]
+           "area_change_predicted", "min_angle_deg", "skinny_facets", "inverted_facets",
+           "max_offset", "plate_gap", "health", "remedies", "wall_s"]
 SPB_COLUMNS = ["step", "t", "t_minus_tp", "chain", "z", "zeta", "cos_psi"]
 SNAPSHOT_COLUMNS = ["step", "t", "t_minus_tp", "phase", "file"]
 
@@ -54,13 +59,15 @@ class Collapse:
         self.session: Session | None = None
         self.film: FilmDynamics | None = None
         self.area_prev = math.nan  # area after the last step (and remesh), normalised
+        self.interrupted = False  # set by the first Ctrl-C
         self.last_snapshot_tau = -math.inf
 
     # -- sessions -------------------------------------------------------------------------
     def _open(self, datafile: Path) -> None:
         if self.session is not None:
             self.session.close()
-        self.session = Session(datafile, self.labels, self.rd.file("evolver.log"))
+        self.session = Session(datafile, self.labels, self.rd.file("evolver.log"),
+                               timeout=self.scene.relax.timeout)
         self.session.surface.fix_plate(True)
         self.film = FilmDynamics(self.scene, self.session)
 
@@ -79,7 +86,15 @@ class Collapse:
         relax again: the state at step 0."""
         sc = self.scene
         self.rd.write_text("film.fe", sc.datafile.read_text() if sc.datafile else render_scene(sc))
-        self.session = Session(self.rd.file("film.fe"), self.labels, self.rd.file("evolver.log"))
+        try:
+            self.session = Session(self.rd.file("film.fe"), self.labels,
+                                   self.rd.file("evolver.log"), timeout=sc.relax.timeout)
+        except EvolverError as exc:
+            if sc.datafile is None:
+                raise
+            raise EvolverError(str(exc).splitlines()[0].replace(str(self.rd.file("film.fe")),
+                                                                 f"{sc.datafile} (run as film.fe)"),
+                               tail=exc.tail, datafile=sc.datafile) from None
         surface = self.session.surface
         surface.fix_plate(False)
         self.film = FilmDynamics(sc, self.session)
@@ -198,6 +213,8 @@ class Collapse:
         snaps = CsvLog(self.rd.file("snapshots.csv"), SNAPSHOT_COLUMNS, flush_every=1,
                        keep_until_step=keep)
         wall_offset = s.wall_s
+        self.interrupted = False
+        previous = _catch_sigint(self)
         try:
             if not resume:
                 series.write(self.observe(None, None, math.nan, math.nan))
@@ -208,7 +225,13 @@ class Collapse:
             while s.status == "running":
                 self.one_step(series, spb, snaps)
                 s.wall_s = wall_offset + time.monotonic() - wall0
-                if s.status == "running" and s.step % sc.output.checkpoint_every == 0:
+                if self.interrupted and s.status == "running":
+                    series.flush()
+                    spb.flush()
+                    self.checkpoint()
+                    s.status = (f"interrupted at step {s.step} (Ctrl-C); checkpoint written, "
+                                "continue with --resume")
+                elif s.status == "running" and s.step % sc.output.checkpoint_every == 0:
                     series.flush()
                     spb.flush()
                     self.checkpoint()
@@ -216,6 +239,8 @@ class Collapse:
             s.status = s.status if s.status != "running" else _describe(exc)
             raise
         finally:
+            if previous is not None:
+                signal.signal(signal.SIGINT, previous)
             s.wall_s = wall_offset + time.monotonic() - wall0
             for log_ in (series, spb, snaps):
                 log_.close()
@@ -229,19 +254,23 @@ class Collapse:
         return summary
 
     def one_step(self, series: CsvLog, spb: CsvLog, snaps: CsvLog) -> None:
-        sc, s, f = self.scene, self.state, self.film
-        predicted_rate = self.predicted_area_change(1.0)
-        result = self.integrator.step(f, s.dt)
+        """One time step, checked (orchestrate.health) and remedied if need be; then
+        mesh maintenance, records, stopping tests."""
+        sc, s = self.scene, self.state
+        result, health, remedies, area_change, predicted = self.checked_step(s.dt)
+        f = self.film
         s.step += 1
         s.prev_tau, s.tau = s.tau, s.tau + result.dt
         s.dt = result.dt_next if sc.time.integrator == "adaptive" else sc.time.dt
-        area_now = f.mesh.area() * self.scale
-        area_change = area_now - self.area_prev
         counts = None
-        if sc.mesh.remesh_every and s.step % sc.mesh.remesh_every == 0:
+        if health.failed:
+            s.status = (f"health check {health.failed[0]} failed at step {s.step} after "
+                        f"{remedies} remedies: {health.describe()}")
+        elif sc.mesh.remesh_every and s.step % sc.mesh.remesh_every == 0:
             counts = f.remesh()
         self.area_prev = f.mesh.area() * self.scale
-        row = self.observe(result, counts, area_change, predicted_rate * result.dt)
+        row = self.observe(result, counts, area_change, predicted)
+        row.update(health.row(), remedies=remedies)
         neck = row["neck_radius"]
         series.write(row)
         if s.step % sc.output.spb_every == 0:
@@ -251,8 +280,61 @@ class Collapse:
             self.snapshot(snaps)
         self.progress.update(s.step, s.tau * self.unit, neck if math.isfinite(neck) else 0.0,
                              row["cos_psi_min"], self._eta(neck, row["neck_speed"]), s.phase)
-        self.check_stop(row)
+        if s.status == "running":
+            self.check_stop(row)
         s.prev_neck = neck
+
+    def checked_step(self, dt: float):
+        """Take a step of ``dt``; if a health check fails, undo it and apply the check's
+        remedy (orchestrate.health.REMEDY), at most ``health.max_remedies`` times.
+
+        Returns (step result, health of the final attempt, remedies used, area change,
+        predicted area change).
+        """
+        sc, f = self.scene, self.film
+        substeps, remedies = 1, 0
+        while True:
+            before = f.mesh
+            area_before = self.area_prev
+            result, predicted = self._substeps(dt, substeps)
+            area_change = f.mesh.area() * self.scale - area_before
+            health = check(f.mesh, f.chains, f._cos_all(), sc.health,
+                           sc.plate.thickness / 2 if sc.plate else None)
+            check_step(health, area_change, predicted, f.relax_stats.residual,
+                       sc.relax.tolerance, sc.health)
+            if not health.failed or remedies >= sc.health.max_remedies:
+                return result, health, remedies, area_change, predicted
+            remedies += 1
+            remedy = REMEDY[health.failed[0]]
+            log.warning("step %d: %s; remedy %d: %s", self.state.step + 1, health.describe(),
+                        remedies, remedy.replace("_", " "))
+            if remedy == "re_relax":
+                f.relax(force_check=True, min_sweeps=4, counts_as_step=False)
+                health = check(f.mesh, f.chains, f._cos_all(), sc.health,
+                               sc.plate.thickness / 2 if sc.plate else None)
+                if not health.failed:
+                    return result, health, remedies, area_change, predicted
+                continue
+            f.restore(before)
+            if remedy == "remesh":
+                f.remesh()
+                self.area_prev = f.mesh.area() * self.scale
+            else:
+                substeps *= 2
+
+    def _substeps(self, dt: float, n: int):
+        """``n`` integrator steps of ``dt / n``; returns the combined result and the
+        predicted area change (sum of each substep's dissipation balance)."""
+        predicted = 0.0
+        total = 0.0
+        rejected = 0
+        for _ in range(n):
+            rate = self.predicted_area_change(1.0)
+            r = self.integrator.step(self.film, dt / n)
+            predicted += rate * r.dt
+            total += r.dt
+            rejected += r.rejected
+        return StepResult(total, r.dt_next, r.error, rejected, r.evaluations * n), predicted
 
     def _eta(self, neck: float, speed: float) -> float:
         s, st = self.state, self.scene.stop
@@ -363,6 +445,22 @@ class Collapse:
             "dt": sc.time.dt * self.unit, "edge": sc.mesh.edge, "scene": sc.name,
             "finished": now(),
         }
+
+
+def _catch_sigint(run: Collapse):
+    """First Ctrl-C: finish the step, write a checkpoint, stop. Second: stop at once.
+    Returns the previous handler (None when not in the main thread)."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def handler(signum, frame):
+        if run.interrupted:
+            raise KeyboardInterrupt
+        run.interrupted = True
+        log.warning("Ctrl-C: finishing the step and writing a checkpoint "
+                    "(press again to stop at once)")
+
+    return signal.signal(signal.SIGINT, handler)
 
 
 def _describe(exc: BaseException) -> str:

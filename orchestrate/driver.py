@@ -40,6 +40,10 @@ log = logging.getLogger(__name__)
 #: Longest input line Evolver reads without splitting it (its buffer is 200 bytes).
 MAX_LINE = 190
 
+#: Prompts at which Evolver waits for an answer we would never give (a datafile that
+#: did not load, a paused listing): the batch has failed.
+_STUCK_PROMPTS = ("Enter new datafile name", "Hit RETURN to continue")
+
 #: Output lines that mean Evolver refused or failed a command.
 _PROBLEM = re.compile(r"^\s*(ERROR|WARNING)\b|^syntax error|^Syntax error|^Cannot open")
 
@@ -153,7 +157,10 @@ class Evolver:
             self.banner = self.run("", timeout=self.timeout, what="loading the datafile")
         except EvolverError as exc:
             self.kill()
-            raise EvolverError(f"Evolver could not load {self.datafile}",
+            where = re.search(r"Line (\d+):\s*\n\s*(.*)", exc.tail)
+            detail = f": line {where.group(1)}: {where.group(2).strip()}" if where else \
+                (f": {exc.problems[0].strip()}" if exc.problems else "")
+            raise EvolverError(f"Evolver could not load {self.datafile}{detail}",
                                tail=exc.tail, datafile=self.datafile,
                                problems=exc.problems) from None
 
@@ -243,7 +250,13 @@ class Evolver:
         by ``allow_warnings`` or by this call's ``allow`` (regexes).
         """
         if not self.alive():
-            raise EvolverDied("Evolver is not running", command=commands, datafile=self.datafile)
+            if self.proc is None:
+                raise EvolverDied("Evolver is not running (it was stopped or killed before)",
+                                  command=commands, datafile=self.datafile)
+            out = self._drain(0.1)
+            code = self._reap()
+            raise EvolverDied(f"Evolver exited ({_exit_reason(code)}) between batches",
+                              command=commands, tail=_tail(out), datafile=self.datafile)
         for line in commands.splitlines():
             if len(line) >= MAX_LINE:
                 raise ValueError(f"line of {len(line)} chars would be split by Evolver "
@@ -252,7 +265,7 @@ class Evolver:
         marker = f"@@{token}@@"
         payload = (commands.rstrip("\n") + "\n" if commands.strip() else "")
         payload += f'printf "@@%s@@\\n", "{token}"\n'
-        self._transcript(payload if not what else f"### {what}\n{payload}")
+        self._transcript((f"### {what}\n" if what else "") + _elide_input(payload))
         assert self.proc and self.proc.stdin
         try:
             self.proc.stdin.write(payload.encode())
@@ -260,9 +273,10 @@ class Evolver:
         except (BrokenPipeError, OSError):
             out = self._drain(0.5)
             code = self._reap()
-            raise EvolverDied(f"Evolver exited (code {code}) before the batch was sent",
+            raise EvolverDied(f"Evolver exited ({_exit_reason(code)}) before the batch was sent",
                               command=commands, tail=_tail(out), datafile=self.datafile) from None
         out = self._read_until(marker, commands, timeout if timeout is not None else self.timeout)
+        self._transcript(_elide_output(out) + marker + "\n", flush=True)
         text = out.replace("Enter command: ", "").replace("more> ", "")
         problems = []
         if "ERROR" in text or "WARNING" in text or "rror" in text or "Cannot" in text:
@@ -289,9 +303,19 @@ class Evolver:
                 if self._log:
                     self._log.flush()
                 return out
+            for prompt in _STUCK_PROMPTS:
+                if prompt in self._buffer[max(0, searched - len(prompt)):]:
+                    self._transcript(_elide_output(self._buffer), flush=True)
+                    tail = _tail(self._buffer)
+                    self.kill()
+                    raise EvolverError(f"Evolver stopped at the prompt {prompt!r}",
+                                       command=command, tail=tail, datafile=self.datafile,
+                                       problems=[ln for ln in tail.splitlines()
+                                                 if _PROBLEM.search(ln)])
             searched = max(0, len(self._buffer) - len(marker))
             left = deadline - time.monotonic()
             if left <= 0:
+                self._transcript(_elide_output(self._buffer), flush=True)
                 tail = _tail(self._buffer)
                 pid = self.pid
                 self.kill()
@@ -300,13 +324,12 @@ class Evolver:
             if self._selector.select(timeout=min(left, 1.0)):
                 chunk = os.read(fd, 1 << 16)
                 if not chunk:
+                    self._transcript(_elide_output(self._buffer), flush=True)
                     tail = _tail(self._buffer)
                     code = self._reap()
-                    raise EvolverDied(f"Evolver exited (code {code}) during the batch",
+                    raise EvolverDied(f"Evolver exited ({_exit_reason(code)}) during the batch",
                                       command=command, tail=tail, datafile=self.datafile)
-                text = chunk.decode("utf-8", errors="replace")
-                self._transcript(text)
-                self._buffer += text
+                self._buffer += chunk.decode("utf-8", errors="replace")
 
     def _drain(self, wait: float) -> str:
         out = ""
@@ -327,6 +350,34 @@ class Evolver:
         code = proc.wait(timeout=5) if proc else None
         self.kill()
         return code
+
+
+_EXPORT = re.compile(r"@V (\d+)\n.*?@F (\d+)\n.*?@B (\d+)\n.*?@END\n", re.S)
+
+
+def _elide_output(text: str) -> str:
+    """The transcript keeps Evolver's messages but not the bulk mesh exports."""
+    return _EXPORT.sub(lambda m: f"[export_film: {m.group(1)} vertices, {m.group(2)} facets, "
+                                 f"{m.group(3)} border edges]\n", text)
+
+
+def _elide_input(payload: str, keep: int = 6) -> str:
+    """Long batches (vertex moves) are logged by their first lines and a count."""
+    lines = payload.splitlines(keepends=True)
+    if len(lines) <= 2 * keep:
+        return payload
+    return "".join(lines[:keep]) + f"[... {len(lines) - keep - 1} more lines ...]\n" + lines[-1]
+
+
+def _exit_reason(code: int | None) -> str:
+    if code is None:
+        return "exit code unknown"
+    if code < 0:
+        try:
+            return f"killed by signal {signal.Signals(-code).name}"
+        except ValueError:
+            return f"killed by signal {-code}"
+    return f"exit code {code}"
 
 
 def _tail(text: str, lines: int = 25) -> str:

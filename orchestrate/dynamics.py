@@ -46,6 +46,7 @@ class Session:
 
     def __init__(self, datafile: Path, labels: tuple[str, ...], log_path: Path | None,
                  timeout: float = 300.0):
+        """``timeout``: seconds Evolver may take for one batch (scene ``relax.timeout``)."""
         self.evolver = Evolver(datafile, log_path=log_path, timeout=timeout,
                                allow_warnings=EXPECTED_WARNINGS)
         self.surface = Surface(self.evolver, labels)
@@ -123,6 +124,14 @@ class FilmDynamics:
             self.surface.set_positions(m.ids[carry.index],
                                        m.points[carry.index] + carry.displacement)
         self.relax()
+
+    def restore(self, mesh: Mesh) -> None:
+        """Put every vertex back where it was in ``mesh`` (same topology: within a step)."""
+        if len(mesh.points) != len(self.mesh.points) or (mesh.ids != self.mesh.ids).any():
+            raise RuntimeError("cannot undo the step: the mesh changed topology")
+        free = mesh.ring == 0
+        self.surface.set_positions(mesh.ids[free], mesh.points[free])
+        self.refresh()
 
     def relax(self, force_check: bool = False, min_sweeps: int = 1,
               counts_as_step: bool = True) -> RelaxStats:

@@ -145,6 +145,30 @@ class Relax:
     check_every: int = _f(10, "an integer >= 1 (steps between convergence checks)",
                           lambda k: k >= 1)
     g_steps: int = _f(20, "an integer >= 1 (iterations per sweep for g / cg)", lambda k: k >= 1)
+    timeout: float = _f(300.0, "a positive number (seconds Evolver may take for one command "
+                               "batch before it is killed)", _positive)
+
+
+@dataclass(frozen=True)
+class HealthChecks:
+    """Per-step health checks and their thresholds (see orchestrate.health)."""
+
+    min_angle_deg: float = _f(1.0, "a number in [0, 60) (smallest facet angle allowed, deg)",
+                              lambda a: 0 <= a < 60)
+    skinny_deg: float = _f(10.0, "a number in (0, 60) (facets below this angle are counted)",
+                           lambda a: 0 < a < 60)
+    fold_deg: float = _f(120.0, "a number in (0, 180] (facet normals this far apart = folded)",
+                         lambda a: 0 < a <= 180)
+    constraint_tol: float = _f(1e-9, "a positive number (R)", _positive)
+    penetration_tol: float = _f(1e-3, "a positive number (R): how far a free vertex may dip "
+                                      "below the plate face (contact) before it is an error",
+                                _positive)
+    area_tol: float = _f(1e-9, "a positive number (largest area growth per step allowed, "
+                               "normalised area)", _positive)
+    balance_tol: float = _f(0.5, "a positive number (relative dissipation balance error "
+                                 "allowed per step)", _positive)
+    max_remedies: int = _f(3, "an integer >= 0 (remedies tried in a row before stopping)",
+                           lambda k: k >= 0)
 
 
 @dataclass(frozen=True)
@@ -192,6 +216,7 @@ class Scene:
     time: TimeStepping = field(default_factory=TimeStepping)
     relax: Relax = field(default_factory=Relax)
     stop: Stop = field(default_factory=Stop)
+    health: HealthChecks = field(default_factory=HealthChecks)
     output: Output = field(default_factory=Output)
 
     @property
@@ -215,8 +240,8 @@ class Scene:
 
 
 SECTIONS = {"geometry": Geometry, "plate": Plate, "symmetry": Symmetry, "stretch": Stretch,
-            "friction": Friction, "mesh": MeshSpec, "time": TimeStepping, "relax": Relax, "stop": Stop,
-            "output": Output}
+            "friction": Friction, "mesh": MeshSpec, "time": TimeStepping, "relax": Relax,
+            "stop": Stop, "health": HealthChecks, "output": Output}
 OPTIONAL = {"plate", "friction"}
 TOP_KEYS = {"name": str, "description": str, "template": str, "datafile": str}
 

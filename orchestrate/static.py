@@ -21,6 +21,7 @@ from pathlib import Path
 
 from orchestrate import measure
 from orchestrate.catenoid import D_CRITICAL, catenoid
+from orchestrate.driver import EvolverError
 from orchestrate.dynamics import FilmDynamics, Session
 from orchestrate.render import render_scene, scene_domain
 from orchestrate.rundir import RunDir
@@ -32,7 +33,7 @@ def relax_static(scene: Scene, datafile: Path, log_path: Path | None,
     """Load ``datafile``, stretch, relax to the scene's tolerance; return the report."""
     t0 = time.monotonic()
     labels = scene_domain(scene).labels
-    session = Session(datafile, labels, log_path)
+    session = Session(datafile, labels, log_path, timeout=scene.relax.timeout)
     try:
         surface = session.surface
         if scene.plate is not None:
@@ -76,7 +77,14 @@ def relax_static(scene: Scene, datafile: Path, log_path: Path | None,
 def run_static(scene: Scene, rd: RunDir) -> dict:
     """``python -m orchestrate run`` for a static scene: writes ``summary.json``."""
     rd.write_text("film.fe", scene.datafile.read_text() if scene.datafile else render_scene(scene))
-    report = relax_static(scene, rd.file("film.fe"), rd.file("evolver.log"))
+    try:
+        report = relax_static(scene, rd.file("film.fe"), rd.file("evolver.log"))
+    except EvolverError as exc:
+        if scene.datafile is None:
+            raise
+        raise EvolverError(str(exc).splitlines()[0].replace(str(rd.file("film.fe")),
+                                                             f"{scene.datafile} (run as film.fe)"),
+                           tail=exc.tail, datafile=scene.datafile) from None
     report["scene"] = scene.name
     rd.write_json("summary.json", report)
     return report

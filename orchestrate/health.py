@@ -1,0 +1,188 @@
+"""Health checks on the film after every step, and what to do when one fails.
+
+Each check is cheap (numpy on the exported mesh) and its value is recorded in
+``timeseries.csv``. A failed check triggers its remedy (the step is undone first, see
+``orchestrate.collapse``), at most ``health.max_remedies`` times in a row; then the run
+stops and its ``status`` names the check, the step and the values.
+
+=====================  ==================================================  ===========
+check                  fails when                                          remedy
+=====================  ==================================================  ===========
+``non_finite``         a coordinate, an area or a cos Psi is NaN or inf     smaller step
+``off_constraint``     a vertex is off its plane (mirror, plate) by more    smaller step
+                       than ``constraint_tol``, across a mirror plane, or
+                       more than ``penetration_tol`` through the plate
+``spb_crossing``       an SPB vertex crosses the axis (x <= 0 off the       smaller step
+                       mirror) or the SPB intersects itself
+``inverted``           two facets sharing an edge face opposite ways        remesh
+                       (normals at more than ``fold_deg``)
+``min_angle``          the smallest facet angle is below ``min_angle_deg``  remesh
+``area_increase``      the area grew by more than ``area_tol`` in a step    smaller step
+``dissipation``        ``|dA - dA_pred| > balance_tol |dA_pred|`` (when     smaller step
+                       ``|dA_pred|`` exceeds 1e-9)
+``relaxation``         the convergence check ended above tolerance          re-relax
+=====================  ==================================================  ===========
+
+"Smaller step": the step is undone and redone as two half steps. "Remesh": undone,
+mesh maintenance, redone. "Re-relax": more relaxation sweeps. Units: lengths in R,
+areas normalised like ``area_norm``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from orchestrate.mesh import MIRROR_NORMALS, Mesh, edge_keys
+from orchestrate.spb import SpbChain
+
+REMEDY = {"non_finite": "smaller_step", "off_constraint": "smaller_step",
+          "spb_crossing": "smaller_step", "inverted": "remesh", "min_angle": "remesh",
+          "area_increase": "smaller_step", "dissipation": "smaller_step",
+          "relaxation": "re_relax"}
+
+
+@dataclass
+class Health:
+    """Values of every check for one film state, and which checks failed."""
+
+    min_angle_deg: float = math.nan
+    skinny: int = 0  # facets with an angle below skinny_deg
+    inverted: int = 0
+    max_offset: float = 0.0  # largest distance off a constraint plane (R)
+    plate_gap: float = math.nan  # lowest free vertex above the plate face (R; < 0: below)
+    spb_crossing: int = 0
+    failed: list[str] = field(default_factory=list)
+    detail: dict[str, str] = field(default_factory=dict)
+
+    def fail(self, check: str, detail: str) -> None:
+        self.failed.append(check)
+        self.detail[check] = detail
+
+    def describe(self) -> str:
+        return "; ".join(f"{c}: {self.detail[c]}" for c in self.failed)
+
+    def row(self) -> dict:
+        return {"min_angle_deg": self.min_angle_deg, "skinny_facets": self.skinny,
+                "inverted_facets": self.inverted, "max_offset": self.max_offset,
+                "plate_gap": self.plate_gap,
+                "health": ",".join(self.failed) or "ok"}
+
+
+def facet_angles(mesh: Mesh) -> np.ndarray:
+    """The three angles of every facet, degrees, (F, 3)."""
+    p = mesh.points
+    a, b, c = p[mesh.faces[:, 0]], p[mesh.faces[:, 1]], p[mesh.faces[:, 2]]
+
+    def angle(u, v):
+        cos = np.einsum("ij,ij->i", u, v) / (np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1))
+        return np.degrees(np.arccos(np.clip(cos, -1, 1)))
+
+    return np.stack([angle(b - a, c - a), angle(a - b, c - b), angle(a - c, b - c)], axis=1)
+
+
+def folded_edges(mesh: Mesh, fold_deg: float) -> int:
+    """Interior edges whose two facets' normals differ by more than ``fold_deg``."""
+    f = mesh.faces
+    p = mesh.points
+    n = np.cross(p[f[:, 1]] - p[f[:, 0]], p[f[:, 2]] - p[f[:, 0]])
+    n /= np.maximum(np.linalg.norm(n, axis=1), 1e-300)[:, None]
+    directed = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    owner = np.tile(np.arange(len(f)), 3)
+    keys = edge_keys(directed, len(p))
+    order = np.argsort(keys, kind="stable")
+    k, o = keys[order], owner[order]
+    pair = np.flatnonzero(k[1:] == k[:-1])
+    if pair.size == 0:
+        return 0
+    cos = np.einsum("ij,ij->i", n[o[pair]], n[o[pair + 1]])
+    return int(np.sum(cos < math.cos(math.radians(fold_deg))))
+
+
+def check(mesh: Mesh, chains: list[SpbChain], cos_psi: np.ndarray, settings,
+          plate_half_thickness: float | None) -> Health:
+    """Geometric checks of one relaxed film (``settings``: the scene's ``[health]``)."""
+    h = Health()
+    if not (np.isfinite(mesh.points).all() and np.isfinite(cos_psi).all()):
+        h.fail("non_finite", "NaN or inf in the vertex coordinates or in cos Psi")
+        return h
+    angles = facet_angles(mesh)
+    h.min_angle_deg = float(np.nanmin(angles)) if angles.size else math.nan
+    h.skinny = int(np.sum(angles.min(axis=1) < settings.skinny_deg))
+    if not math.isfinite(h.min_angle_deg) or h.min_angle_deg < settings.min_angle_deg:
+        h.fail("min_angle", f"smallest facet angle {h.min_angle_deg:.3g} deg "
+                            f"< {settings.min_angle_deg} deg")
+    h.inverted = folded_edges(mesh, settings.fold_deg)
+    if h.inverted:
+        h.fail("inverted", f"{h.inverted} edges between facets folded by more than "
+                           f"{settings.fold_deg} deg")
+    offsets = []
+    for name, normal in MIRROR_NORMALS.items():
+        if name not in mesh.labels:
+            continue
+        side = mesh.points @ np.array(normal)
+        on = mesh.on_constraint(name)
+        offsets.append(np.abs(side[on]).max(initial=0.0))
+        if (side < -settings.constraint_tol).any():
+            worst = float(side.min())
+            h.fail("off_constraint", f"a vertex is across the mirror {name} ({worst:.3g} R)")
+    if plate_half_thickness is not None and "plate" in mesh.labels:
+        y = mesh.points[:, 1] - plate_half_thickness
+        offsets.append(np.abs(y[mesh.on_constraint("plate")]).max(initial=0.0))
+        # Film-plate contact: near the pinch the film lies on the plate (the flattened
+        # arch, the ribbon after the cut), and the minimal surface may dip below it by
+        # a hair. That is contact, recorded as plate_gap; only a dip deeper than
+        # penetration_tol is a failure.
+        h.plate_gap = float(y[~mesh.on_constraint("plate")].min(initial=np.inf))
+        if h.plate_gap < -settings.penetration_tol:
+            h.fail("off_constraint", f"a vertex is {-h.plate_gap:.3g} R through the plate face")
+    h.max_offset = float(max(offsets, default=0.0))
+    if h.max_offset > settings.constraint_tol:
+        h.fail("off_constraint", f"a vertex is {h.max_offset:.3g} R off its constraint plane")
+    for ch in chains:
+        p = mesh.points[ch.vertices]
+        if "mirror_x" in mesh.labels:
+            off = ~mesh.on_constraint("mirror_x")[ch.vertices]
+            bad = int(np.sum(p[off, 0] <= 0))
+        else:
+            bad = int(np.sum(np.sign(p[:, 0]) != np.sign(np.median(p[:, 0]))))
+        if bad or _self_intersects(p[:, [0, 2]]):
+            h.spb_crossing += bad or 1
+    if h.spb_crossing:
+        h.fail("spb_crossing", f"{h.spb_crossing} SPB vertices across the axis or the SPB "
+                               "crosses itself")
+    return h
+
+
+def check_step(h: Health, area_change: float, predicted: float, relax_residual: float,
+               relax_tolerance: float, settings) -> Health:
+    """The checks on a step's outcome (area and dissipation balance, relaxation)."""
+    if math.isfinite(area_change) and area_change > settings.area_tol:
+        h.fail("area_increase", f"area grew by {area_change:.3g} (tolerance {settings.area_tol:g})")
+    if math.isfinite(predicted) and abs(predicted) > 1e-9 and math.isfinite(area_change):
+        err = abs(area_change - predicted) / abs(predicted)
+        if err > settings.balance_tol:
+            h.fail("dissipation", f"dA = {area_change:.3g} vs -dt sum v cos(Psi) l = "
+                                  f"{predicted:.3g} ({100 * err:.0f}% off)")
+    if math.isfinite(relax_residual) and relax_residual > relax_tolerance:
+        h.fail("relaxation", f"relaxation residual {relax_residual:.3g} > {relax_tolerance:g}")
+    return h
+
+
+def _self_intersects(poly: np.ndarray) -> bool:
+    """Does an open polyline in the plane cross itself (non-adjacent segments)?"""
+    if len(poly) < 4:
+        return False
+    a, d = poly[:-1], np.diff(poly, axis=0)
+    for i in range(len(a) - 2):
+        j = np.arange(i + 2, len(a))
+        den = d[i, 0] * d[j, 1] - d[i, 1] * d[j, 0]
+        r = a[j] - a[i]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = (r[:, 0] * d[j, 1] - r[:, 1] * d[j, 0]) / den
+            u = (r[:, 0] * d[i, 1] - r[:, 1] * d[i, 0]) / den
+        if np.any((np.abs(den) > 1e-300) & (s > 0) & (s < 1) & (u > 0) & (u < 1)):
+            return True
+    return False

@@ -1,0 +1,481 @@
+"""Parameter sweeps: one base scene, some of its keys varied, every case an ordinary run.
+
+Usage: ``python -m orchestrate sweep SWEEP.toml [--out DIR] [--workers N | --scheduler
+tcp://host:8786] [--dry-run]``, with a sweep file such as::
+
+    name = "dt_edge"                               # optional; default: the file's stem
+    base = "../hemicatenoid_n23_s5_quick.toml"     # the scene, relative to this file
+    mode = "product"                               # or "zip" (the lists side by side)
+    [vary]                                         # dotted scene keys -> lists of values
+    "time.dt" = [4e-3, 2e-3, 1e-3]
+    "mesh.edge" = [0.08, 0.04]
+    [set]                                          # optional: one value for every case
+    "stop.t_max" = 0.3
+
+All is checked before any work; an error names the file, the key and what was expected.
+A case is named by its values (``dt=0.001_edge=0.04``, ``exponent=2over3``), its resolved
+scene written to ``OUT/cases/<case>.toml``, and it runs in ``OUT/<case>/`` as a subprocess
+``python -m orchestrate run`` (a crash cannot take the sweep down): complete cases are
+skipped, interrupted ones resumed, so running a sweep again continues it; a case directory
+that ran another scene (base or sweep edited since) is refused. Cases run on local cores
+(``--workers``, default all) or unchanged on a Dask cluster (``--scheduler``; OUT on a file
+system the workers share). A log line per finished case; at the end ``OUT/sweep.csv`` (a
+row per case) and ``OUT/sweep.json`` (the sweep, when and where it ran). Exit 1 if a case
+failed, 2 for bad input; Ctrl-C or SIGTERM interrupts the runs at a checkpoint.
+
+How long: planning well under a second; a case as long as its run (quick scenes 20-60 s,
+published ones minutes to hours, quick with ``stop.t_max = 0.2`` ~4 s) plus ~1 s start-up.
+
+API: ``load_sweep(path)`` / ``sweep_from_dict(dict, path)`` -> :class:`Sweep`; ``plan(sweep)
+-> list[Case]``; ``run_sweep(sweep, out, workers=, scheduler=, dry_run=)`` -> the rows of
+sweep.csv; ``run_case(spec)`` is the unit of work a local thread or a Dask worker runs.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import copy
+import csv
+import io
+import itertools
+import logging
+import os
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+import tomllib
+import uuid
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from orchestrate import paths
+from orchestrate.rundir import now, read_json, write_atomic, write_json
+from orchestrate.scene import SECTIONS, Scene, SceneError, scene_from_dict, scene_to_toml
+
+log = logging.getLogger("orchestrate.sweep")
+
+KEYS = {"name": "a name without slashes or spaces", "description": "a string",
+        "base": "the path of a scene file (relative to the sweep file)",
+        "mode": '"product" or "zip"', "vary": "a table of dotted scene keys -> lists",
+        "set": "a table of dotted scene keys -> values"}
+OK_STATUS = ("ok", "settled", "stopped")
+#: summary.json fields copied into sweep.csv (blank where a run has none).
+SUMMARY_FIELDS = ("status", "pinched", "t_pinch", "t_end", "steps", "wall_s",
+                  "area_norm_initial", "cuts_after_pinch", "area_norm", "neck_radius")
+
+
+class SweepError(SceneError):
+    """A sweep is invalid: the file, the key and what was expected are in the message."""
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A validated sweep (``vary`` and ``set`` keyed by dotted scene keys)."""
+
+    path: Path
+    name: str
+    base: Path
+    mode: str
+    vary: dict[str, list]
+    set: dict[str, Any]
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class Case:
+    """One generated scene: its name, its varied values, the validated scene."""
+
+    name: str
+    values: dict[str, Any]
+    scene: Scene
+
+    @property
+    def toml(self) -> str:
+        return scene_to_toml(self.scene)
+
+
+# -- definition -------------------------------------------------------------------------
+def load_sweep(path: Path | str) -> Sweep:
+    path = Path(path)
+    return sweep_from_dict(_read_toml(path, "sweep"), path)
+
+
+def _read_toml(path: Path, what: str) -> dict[str, Any]:
+    try:
+        with open(path, "rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{what} file not found: {path}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise SweepError(path, "(syntax)", f"valid TOML ({exc})") from None
+
+
+def _flatten(table: dict, prefix: str = "") -> dict[str, Any]:
+    """``{"time": {"dt": [..]}}`` (TOML ``time.dt = ..``) -> ``{"time.dt": [..]}``."""
+    out = {}
+    for k, v in table.items():
+        out.update(_flatten(v, f"{prefix}{k}.") if isinstance(v, dict) else {prefix + k: v})
+    return out
+
+
+def sweep_from_dict(data: dict[str, Any], path: Path | str = "<sweep>") -> Sweep:
+    """Validate a sweep table; ``base`` is relative to ``path``'s directory (the working
+    directory for a dict without a file). Raises :class:`SweepError`."""
+    path = Path(path)
+
+    def bad(key: str, expected: str, *got: Any) -> SweepError:
+        return SweepError(path, key, expected, *got)
+
+    for key, value in data.items():
+        if key not in KEYS:
+            raise bad(key, "one of " + ", ".join(KEYS) + " (unknown key: a typo?)")
+        if key not in ("vary", "set") and not isinstance(value, str):
+            raise bad(key, KEYS[key], value)
+    base = path.parent / data.get("base", "")  # an absolute base stays absolute
+    if not base.is_file():
+        raise bad("base", "an existing scene file", str(base)) if "base" in data else bad(
+            "base", KEYS["base"] + ", which is required")
+    mode = data.get("mode", "product")
+    if mode not in ("product", "zip"):
+        raise bad("mode", KEYS["mode"], mode)
+    name = data.get("name", path.stem if path.is_file() else f"{base.stem}_sweep")
+    if not name or any(c in name for c in "/\\ "):
+        raise bad("name", KEYS["name"], name)
+    tables = {}
+    for where in ("vary", "set"):
+        if not isinstance(data.get(where, {}), dict):
+            raise bad(f"[{where}]", KEYS[where], data[where])
+        tables[where] = _flatten(data.get(where, {}))
+        for key in tables[where]:
+            section, _, field = key.partition(".")
+            if section not in SECTIONS:
+                raise bad(f'{where}."{key}"', "a dotted scene key section.key, section one "
+                          "of " + ", ".join(SECTIONS))
+            if field not in SECTIONS[section].__dataclass_fields__:
+                raise bad(f'{where}."{key}"', "one of " + ", ".join(
+                    f"{section}.{f}" for f in SECTIONS[section].__dataclass_fields__) +
+                    " (unknown key: a typo?)")
+    vary, fixed = tables["vary"], tables["set"]
+    if not vary:
+        raise bad("[vary]", "at least one dotted scene key with a list of values")
+    first = next(iter(vary))
+    for key, values in vary.items():
+        if not isinstance(values, list) or not values:
+            raise bad(f'vary."{key}"', "a non-empty list of values", values)
+        if len({repr(v) for v in values}) < len(values):
+            raise bad(f'vary."{key}"', "a list without repeated values", values)
+        if mode == "zip" and len(values) != len(vary[first]):
+            raise bad(f'vary."{key}"', f'{len(vary[first])} values (as many as vary."{first}"'
+                      ', mode = "zip")', values)
+        if key in fixed:
+            raise bad(f'set."{key}"', f'a key not also in [vary] (vary."{key}")')
+    return Sweep(path, name, base, mode, vary, fixed, data.get("description", ""))
+
+
+# -- planning ---------------------------------------------------------------------------
+def format_value(v: Any) -> str:
+    """A value as it appears in a case name (safe for file systems and Make)."""
+    if isinstance(v, (list, tuple)):
+        return "+".join(format_value(x) for x in v) or "none"
+    s = ("true" if v else "false") if isinstance(v, bool) else repr(v) if isinstance(
+        v, float) else str(v).replace("/", "over")
+    return "".join(c if c.isalnum() or c in ".+-" else "-" for c in s)
+
+
+def case_name(values: dict[str, Any]) -> str:
+    """``{"time.dt": 0.001, "mesh.edge": 0.04}`` -> ``dt=0.001_edge=0.04`` (the whole
+    dotted key where two varied keys end alike)."""
+    short = [k.split(".")[-1] for k in values]
+    return "_".join(f"{s if short.count(s) == 1 else k}={format_value(v)}"
+                    for s, (k, v) in zip(short, values.items()))
+
+
+def plan(sweep: Sweep | Path | str | dict) -> list[Case]:
+    """Every case of a sweep (a Sweep, a file or a dict), each scene validated."""
+    sw = sweep if isinstance(sweep, Sweep) else (
+        sweep_from_dict(sweep) if isinstance(sweep, dict) else load_sweep(sweep))
+    base = _read_toml(sw.base, "scene")
+    lists = list(sw.vary.values())
+    combos = itertools.product(*lists) if sw.mode == "product" else zip(*lists)
+    cases, seen = [], {}
+    for values in (dict(zip(sw.vary, combo)) for combo in combos):
+        name = case_name(values)
+        if seen.setdefault(name, values) is not values:
+            raise SweepError(sw.path, "[vary]", f"values giving distinct case names; {values} "
+                             f"and {seen[name]} are both named {name!r}")
+        data = copy.deepcopy(base)
+        for key, v in {**sw.set, **values}.items():
+            section, _, field = key.partition(".")
+            if not isinstance(data.setdefault(section, {}), dict):
+                raise SceneError(sw.base, section, "a table", data[section])
+            data[section][field] = v
+        what = ", ".join(f"{k} = {format_value(v)}" for k, v in values.items())
+        data["name"] = f"{sw.name}-{name}"
+        data["description"] = f"{base.get('description', '')} [sweep {sw.name}: {what}]".strip()
+        try:
+            scene = scene_from_dict(data, sw.base)
+        except SceneError as exc:
+            where = (f'case {name}: vary."{exc.key}"' if exc.key in values else
+                     f'set."{exc.key}"' if exc.key in sw.set else
+                     f"case {name}: {exc.key} (from {sw.base})")
+            got = str(exc).partition(f"expected {exc.expected}")[2]
+            raise SweepError(sw.path, where, exc.expected + got) from None
+        cases.append(Case(name, values, scene))
+    return cases
+
+
+def _summary(run_dir: Path) -> dict[str, Any]:
+    try:
+        return dict(read_json(run_dir / "summary.json"))
+    except (OSError, ValueError, TypeError):
+        return {}
+
+
+def state(run_dir: Path) -> str:
+    """What a case directory needs: "complete", "resume", "force" (it failed with nothing
+    to resume from: start over) or "new"."""
+    status = _summary(run_dir).get("status")
+    if status is not None and str(status).startswith(OK_STATUS):
+        return "complete"
+    if (run_dir / "checkpoint.json").exists():
+        return "resume"
+    return "force" if status is not None or (run_dir / "timeseries.csv").exists() else "new"
+
+
+def _stale(case: Case, run_dir: Path) -> str:
+    """Where the scene a case directory ran differs from the case's ("" if nowhere; a key
+    new in the schema is no difference)."""
+    try:
+        ran = tomllib.loads((run_dir / "scene.toml").read_text())
+    except (OSError, tomllib.TOMLDecodeError):
+        return ""
+    a, b = ({k: d[k] for k in SECTIONS if k in d} for d in (ran, tomllib.loads(case.toml)))
+    if a.keys() != b.keys():
+        return "[" + "], [".join(sorted(a.keys() ^ b.keys())) + "]"
+    fa, fb = _flatten(a), _flatten(b)
+    return next((f"{k} = {fa[k]!r} there, {fb[k]!r} here" for k in fa
+                 if k in fb and fa[k] != fb[k]), "")
+
+
+# -- execution --------------------------------------------------------------------------
+_LIVE: set[subprocess.Popen] = set()
+_LIVE_LOCK = threading.Lock()
+_STOPPING = threading.Event()
+
+
+def _record(case: str, action: str, status: str, summary: dict, exit_code: Any = "",
+            elapsed_s: float = 0.0, host: str = "") -> dict[str, Any]:
+    return {"case": case, "action": action, "status": status, "summary": summary,
+            "exit_code": exit_code, "elapsed_s": elapsed_s, "host": host}
+
+
+def run_case(spec: dict[str, str]) -> dict[str, Any]:
+    """Run one case (``spec``: ``case``, ``scene``, ``out``, ``log``, absolute paths) in a
+    subprocess ``python -m orchestrate run`` and return its record; a failed run is a
+    record, not an exception. This is what a local thread or a Dask worker executes."""
+    out, host = Path(spec["out"]), socket.gethostname()
+    todo = state(out)
+    cmd = [sys.executable, "-m", "orchestrate", "run", spec["scene"], "--out", str(out),
+           "--quiet"] + {"resume": ["--resume"], "force": ["--force"]}.get(todo, [])
+    action = {"new": "run", "force": "rerun"}.get(todo, todo)
+    env = {**os.environ, **{k: os.environ.get(k, "1") for k in  # one core per run
+                            ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}}
+    t0 = time.monotonic()
+    Path(spec["log"]).parent.mkdir(parents=True, exist_ok=True)
+    with open(spec["log"], "a", encoding="utf-8") as logf:
+        logf.write(f"# {now()} {host}: {' '.join(cmd)}\n")
+        logf.flush()
+        with _LIVE_LOCK:  # its own session: Ctrl-C reaches it only through _stop_live
+            if _STOPPING.is_set():
+                return _record(spec["case"], action, "not run: sweep interrupted", {})
+            proc = subprocess.Popen(cmd, stdout=logf, stderr=subprocess.PIPE, text=True,
+                                    cwd=paths.ROOT, env=env, start_new_session=True)
+            _LIVE.add(proc)
+        try:
+            err = proc.communicate()[1]
+        finally:
+            with _LIVE_LOCK:
+                _LIVE.discard(proc)
+        logf.write(err)
+    summary = _summary(out)
+    status = str(summary.get("status", "")) if proc.returncode in (0, 1) else ""
+    if not status or (proc.returncode and status.startswith(OK_STATUS)):
+        last = next((ln for ln in reversed(err.splitlines()) if ln.strip()), "")
+        status = f"failed: exit {proc.returncode}: {last.removeprefix('error: ')}"
+    return _record(spec["case"], action, status, summary, proc.returncode,
+                   time.monotonic() - t0, host)
+
+
+def _stop_live(grace: float = 10.0) -> None:
+    """Interrupt the runs still going (each writes a checkpoint), then kill what is left."""
+    with _LIVE_LOCK:
+        _STOPPING.set()
+        procs = list(_LIVE)
+    for sig in (signal.SIGINT, signal.SIGKILL):
+        for p in procs:
+            if p.poll() is None:
+                try:
+                    os.killpg(p.pid, sig)
+                except ProcessLookupError:
+                    pass
+        deadline = time.monotonic() + grace
+        while any(p.poll() is None for p in procs) and time.monotonic() < deadline:
+            time.sleep(0.1)
+
+
+def _executor(scheduler: Any, workers: int | None, n_cases: int):
+    """``(submit, as_completed, slots, close)``: local threads, or a Dask client (from an
+    address, or one given)."""
+    if scheduler is None:
+        n = max(1, min(workers or len(os.sched_getaffinity(0)), n_cases))
+        pool = cf.ThreadPoolExecutor(max_workers=n, thread_name_prefix="sweep")
+        # not `with`: its exit would wait for the runs before _stop_live could end them
+        return pool.submit, cf.as_completed, n, lambda: pool.shutdown(False, cancel_futures=True)
+    from distributed import Client, as_completed
+
+    client = scheduler if hasattr(scheduler, "submit") else Client(scheduler)
+    return (lambda fn, spec: client.submit(fn, spec, key=f"{spec['case']}-{uuid.uuid4().hex[:8]}"),
+            as_completed, max(1, sum(client.nthreads().values())),
+            client.close if client is not scheduler else lambda: None)
+
+
+def run_sweep(sweep: Sweep | Path | str | dict, out: Path | str | None = None,
+              workers: int | None = None, scheduler: Any = None,
+              dry_run: bool = False) -> list[dict[str, Any]]:
+    """Run (with ``dry_run``: only plan) a sweep into ``out`` (default ``runs/<name>/``);
+    return one row per case, as in ``OUT/sweep.csv``. ``scheduler``: a Dask scheduler
+    address or a ``distributed.Client``; without it ``workers`` local cores (default all)."""
+    sw = sweep if isinstance(sweep, Sweep) else (
+        sweep_from_dict(sweep) if isinstance(sweep, dict) else load_sweep(sweep))
+    cases = plan(sw)
+    out = Path(out or paths.run_dir(sw.name)).resolve()
+    for c in cases:
+        if why := _stale(c, out / c.name):
+            raise SweepError(sw.path, f"case {c.name}", f"{out / c.name} to hold this case's "
+                             f"scene, but it ran another ({why}): remove it or use another --out")
+    states = {c.name: state(out / c.name) for c in cases}
+    if dry_run:
+        would = {"complete": "skip (complete)", "new": "run", "resume": "resume (checkpoint)",
+                 "force": "start over (failed, no checkpoint)"}
+        return [_row(c, _record(c.name, states[c.name], "would " + would[states[c.name]], {}))
+                for c in cases]
+    (out / "cases").mkdir(parents=True, exist_ok=True)
+    definition = {"name": sw.name, "file": str(sw.path), "base": str(sw.base), "mode": sw.mode,
+                  "description": sw.description, "vary": sw.vary, "set": sw.set,
+                  "cases": {c.name: c.values for c in cases}, "started": now(),
+                  "host": socket.gethostname(), "command": " ".join(sys.argv),
+                  "scheduler": scheduler if isinstance(scheduler, str) else
+                  repr(scheduler) if scheduler is not None else ""}
+    write_json(out / "sweep.json", definition)
+    records, todo = {}, []
+    for c in cases:
+        if states[c.name] == "complete":
+            summary = _summary(out / c.name)
+            records[c.name] = _record(c.name, "skip", summary["status"], summary)
+            continue
+        write_atomic(out / "cases" / f"{c.name}.toml", c.toml)
+        todo.append({"case": c.name, "scene": str(out / "cases" / f"{c.name}.toml"),
+                     "out": str(out / c.name), "log": str(out / "logs" / f"{c.name}.log")})
+    if records:
+        log.info("sweep %s: %d of %d cases already complete, skipped", sw.name, len(records),
+                 len(cases))
+    t0, walls = time.monotonic(), []
+    _STOPPING.clear()
+    try:
+        if todo:
+            submit, as_completed, slots, close = _executor(scheduler, workers, len(todo))
+            try:
+                futures = {submit(run_case, spec): spec for spec in todo}
+                for fut in as_completed(list(futures)):
+                    try:
+                        rec = fut.result()
+                    except Exception as exc:  # could not run it at all (spawn, worker lost)
+                        rec = _record(futures[fut]["case"], "run", "failed: could not run: "
+                                      f"{type(exc).__name__}: {exc}", {})
+                    records[rec["case"]] = rec
+                    walls.append(rec["elapsed_s"])
+                    left = len(todo) - len(walls)
+                    eta = round(-(-left // slots) * sum(walls) / len(walls))  # rounds left
+                    log.info("sweep %s: [%d/%d] %s: %s (%.1f s; %d left, ETA %d:%02d:%02d)",
+                             sw.name, len(walls), len(todo), rec["case"], rec["status"],
+                             rec["elapsed_s"], left, eta // 3600, eta // 60 % 60, eta % 60)
+            finally:
+                close()
+    except BaseException:
+        _stop_live()
+        raise
+    finally:
+        for c in cases:
+            if c.name not in records:  # interrupted
+                summary = _summary(out / c.name)
+                records[c.name] = _record(c.name, "unfinished",
+                                          summary.get("status", "not run"), summary)
+        rows = [_row(c, records[c.name]) for c in cases]
+        buf = io.StringIO()
+        writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+        write_atomic(out / "sweep.csv", buf.getvalue())
+        failed = [r["case"] for r in rows if not str(r["status"]).startswith(OK_STATUS)]
+        write_json(out / "sweep.json", {**definition, "finished": now(),
+                                        "wall_s": time.monotonic() - t0, "failed": failed})
+    log.info("sweep %s: %d cases, %d failed%s -> %s", sw.name, len(cases), len(failed),
+             (": " + ", ".join(failed)) if failed else "", out / "sweep.csv")
+    return rows
+
+
+def _row(c: Case, rec: dict[str, Any]) -> dict[str, Any]:
+    """A line of sweep.csv: the case, its varied values, its summary, how it went."""
+    def cell(v: Any) -> Any:
+        return "+".join(map(str, v)) if isinstance(v, (list, tuple)) else "" if v is None else v
+
+    row = {"case": c.name, **{k: cell(v) for k, v in c.values.items()},
+           **{k: cell(rec["summary"].get(k)) for k in SUMMARY_FIELDS}}
+    row.update(status=rec["status"], action=rec["action"], exit_code=rec["exit_code"],
+               elapsed_s=round(rec["elapsed_s"], 3), host=rec["host"])
+    return row
+
+
+# -- command line -----------------------------------------------------------------------
+def add_arguments(p) -> None:
+    p.add_argument("sweep", type=Path, help="the sweep file (TOML)")
+    p.add_argument("--out", type=Path, help="sweep directory (default runs/<name>/)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--workers", type=int, help="cases at once on this machine (default: all "
+                                               "cores)")
+    g.add_argument("--scheduler", help="run the cases on this Dask scheduler (tcp://...)")
+    p.add_argument("--dry-run", action="store_true", help="print the plan, run nothing")
+
+
+def main(args) -> int:
+    """``python -m orchestrate sweep``: 0 all cases fine, 1 some failed, 2 bad input."""
+    if args.workers is not None and args.workers < 1:
+        print("error: --workers: expected a positive integer", file=sys.stderr)
+        return 2
+
+    def stop(signum, frame):  # a batch system's SIGTERM: interrupt the runs like Ctrl-C
+        raise KeyboardInterrupt
+
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, stop) if main_thread else None
+    logging.getLogger("distributed").setLevel(logging.WARNING)  # the client's chatter
+    try:
+        rows = run_sweep(args.sweep, args.out, workers=args.workers,
+                         scheduler=args.scheduler, dry_run=args.dry_run)
+    except (SceneError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("\ninterrupted; run the sweep again to continue it", file=sys.stderr)
+        return 130
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
+    if args.dry_run:
+        print("\n".join(f"{r['case']}: {r['status']}" for r in rows))
+        return 0
+    return 0 if all(str(r["status"]).startswith(OK_STATUS) for r in rows) else 1
