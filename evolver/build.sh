@@ -9,11 +9,15 @@
 # Source: Debian's source package `evolver` (2.70+ds-8), with Debian's patch series
 # applied (unpatched, the no-graphics build fails to link on `set_graphics_title`).
 # Configured from the make command line, not by editing Evolver's Makefile:
-#   -O3, nulgraph (no X, no OpenGL), pthreads, and *no readline*: Evolver's readline
-#   glue walks the whole history list for every input line, so a long-lived process
-#   fed through a pipe slows down quadratically (measured: 10k lines 0.46 s,
-#   50k lines 9.4 s with readline; 0.06 s and 0.26 s without).
-# Idempotent: does nothing when evolver/bin/evolver exists and runs.
+#   -O3, nulgraph (no X, no OpenGL), and
+#   * no readline: Evolver's readline glue walks the whole history list for every
+#     input line, so a long-lived process fed through a pipe slows down quadratically
+#     (measured: 10k lines 0.46 s, 50k lines 9.4 s with readline; 0.06 s, 0.26 s without);
+#   * no pthreads: with them every command synchronises with the worker thread
+#     (futex calls), which made setting 50 SPB vertices take 9.8 ms instead of 1.3 ms;
+#     the orchestrator runs one single-threaded Evolver per run instead.
+# Idempotent: does nothing when evolver/bin/evolver exists, runs, and was built with
+# this configuration (recorded in evolver/bin/VERSION).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -38,8 +42,11 @@ if [ -n "${EVOLVER:-}" ]; then
   exit 0
 fi
 
-if [ -x "$bin/evolver" ] && check_binary "$bin/evolver" >/dev/null; then
-  say "$bin/evolver is up to date ($(cat "$bin/VERSION" 2>/dev/null || echo unknown version))"
+cflags="-O3 -Wno-unused-result -DLINUX -DOOGL"
+config="build: nulgraph, no readline, no pthreads, CFLAGS $cflags"
+if [ -x "$bin/evolver" ] && check_binary "$bin/evolver" >/dev/null \
+   && grep -qxF "$config" "$bin/VERSION" 2>/dev/null; then
+  say "$bin/evolver is up to date ($(head -1 "$bin/VERSION"))"
   exit 0
 fi
 
@@ -117,17 +124,17 @@ if [ -f tree/debian/changelog ]; then
 fi
 
 # --- compile -----------------------------------------------------------------------
-say "compiling Surface Evolver $version (-O3, headless, no readline); about 40 s on 2 cores"
+say "compiling Surface Evolver $version ($config); about 40 s on 2 cores"
 jobs="$(nproc 2>/dev/null || echo 2)"
 make -C tree/src -j"$jobs" \
-  CFLAGS="-O3 -Wno-unused-result -DLINUX -DOOGL -DPTHREADS -DDEB_PKG_VERSION=\\\"$version\\\"" \
-  GRAPH=nulgraph.o GRAPHLIB=-lpthread evolver > build.log 2>&1 \
+  CFLAGS="$cflags -DDEB_PKG_VERSION=\\\"$version\\\"" \
+  GRAPH=nulgraph.o GRAPHLIB= evolver > build.log 2>&1 \
   || die "compilation failed; see $build/build.log: $(tail -3 build.log)"
 
 mkdir -p "$bin"
 install -m 755 tree/src/evolver "$bin/evolver"
 check_binary "$bin/evolver" > "$bin/VERSION" || die "the built binary does not run"
-printf 'source %s\n' "$version" >> "$bin/VERSION"
+printf 'source %s\n%s\n' "$version" "$config" >> "$bin/VERSION"
 mkdir -p "$here/doc"
 cp -r tree/doc/. "$here/doc/" 2>/dev/null || true
 say "built $bin/evolver: $(head -1 "$bin/VERSION")"

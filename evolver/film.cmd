@@ -10,6 +10,8 @@
 //                           (vertex counts)
 //   smooth_film(a)          equiangulate, then vertex-average the free vertices once
 //                           if a = 1; prints "@SMOOTH <swapped> <averaged>"
+//   mv(id, x, y, z)         move vertex id to (x, y, z)
+//   mvxz(id, x, z)          set x and z of vertex id (an SPB vertex stays on the plate)
 // Lengths in units of the ring radius R.
 
 procedure stretch_film(real fac) {
@@ -40,4 +42,15 @@ procedure smooth_film(integer averaging) {
     V
   };
   printf "@SMOOTH %d %d\n", nswap, nfree
+}
+
+procedure mv(integer vid, real px, real py, real pz) {
+  vertex[vid].x := px;
+  vertex[vid].y := py;
+  vertex[vid].z := pz
+}
+
+procedure mvxz(integer vid, real px, real pz) {
+  vertex[vid].x := px;
+  vertex[vid].z := pz
 }

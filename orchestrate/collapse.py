@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import logging
 import math
+import resource
 import signal
 import threading
 import time
@@ -60,21 +61,28 @@ class Collapse:
         self.film: FilmDynamics | None = None
         self.area_prev = math.nan  # area after the last step (and remesh), normalised
         self.interrupted = False  # set by the first Ctrl-C
+        ru = resource.getrusage(resource.RUSAGE_SELF)
+        self._cpu_mark = ru.ru_utime + ru.ru_stime
         self.last_snapshot_tau = -math.inf
 
     # -- sessions -------------------------------------------------------------------------
-    def _open(self, datafile: Path) -> None:
+    def _close_session(self) -> None:
         if self.session is not None:
-            self.session.close()
+            cpu, wait, batches = self.session.close()
+            self.state.evolver_cpu_s += cpu
+            self.state.evolver_wait_s += wait
+            self.state.batches += batches
+            self.session = None
+
+    def _open(self, datafile: Path) -> None:
+        self._close_session()
         self.session = Session(datafile, self.labels, self.rd.file("evolver.log"),
                                timeout=self.scene.relax.timeout)
         self.session.surface.fix_plate(True)
         self.film = FilmDynamics(self.scene, self.session)
 
     def close(self) -> None:
-        if self.session is not None:
-            self.session.close()
-            self.session = None
+        self._close_session()
 
     def _mesh_text(self, start: str) -> str:
         zring = self.session.surface.scalar("zring")
@@ -110,6 +118,8 @@ class Collapse:
         """Save the film and the loop state, then restart Evolver from the saved film,
         so that a resumed run and an uninterrupted one go through the same states."""
         self.rd.write_text("checkpoint.fe", self._mesh_text(f"checkpoint at step {self.state.step}"))
+        self._close_session()  # its costs go into the saved state
+        self._python_cpu_mark()
         saved = dataclasses.asdict(self.state)
         saved.update(labels=list(self.labels), integrator_dt=self.integrator.dt,
                      area_prev=self.area_prev, last_snapshot_tau=self.last_snapshot_tau,
@@ -129,6 +139,13 @@ class Collapse:
             values[f.name] = _num(v) if f.type in ("float", float) else v
         self.state = LoopState(**values)
         self._open(self.rd.file("checkpoint.fe"))
+
+    def _python_cpu_mark(self) -> None:
+        """Add this process's CPU seconds since the last mark to the state."""
+        ru = resource.getrusage(resource.RUSAGE_SELF)
+        now_cpu = ru.ru_utime + ru.ru_stime
+        self.state.python_cpu_s += now_cpu - self._cpu_mark
+        self._cpu_mark = now_cpu
 
     # -- observing --------------------------------------------------------------------------
     def observe(self, result: StepResult | None, counts: RemeshCounts | None,
@@ -247,9 +264,10 @@ class Collapse:
             if math.isfinite(s.tau_pinch):
                 for name in ("timeseries.csv", "spb.csv", "snapshots.csv"):
                     fill_since_pinch(self.rd.file(name), s.tau_pinch * self.unit)
+            self.close()
+            self._python_cpu_mark()
             summary = self.summary()
             self.rd.write_json("summary.json", summary)
-            self.close()
             self.progress.done(f"{s.status} after {s.step} steps, {s.wall_s:.1f} s")
         return summary
 
@@ -298,8 +316,9 @@ class Collapse:
             area_before = self.area_prev
             result, predicted = self._substeps(dt, substeps)
             area_change = f.mesh.area() * self.scale - area_before
+            full = (self.state.step + 1) % sc.health.every == 0 or substeps > 1
             health = check(f.mesh, f.chains, f._cos_all(), sc.health,
-                           sc.plate.thickness / 2 if sc.plate else None)
+                           sc.plate.thickness / 2 if sc.plate else None, full=full)
             check_step(health, area_change, predicted, f.relax_stats.residual,
                        sc.relax.tolerance, sc.health)
             if not health.failed or remedies >= sc.health.max_remedies:
@@ -348,12 +367,13 @@ class Collapse:
         return tau_left / max(s.dt, 1e-12) / max(rate, 1e-9)
 
     def snapshot(self, snaps: CsvLog) -> None:
+        """An Evolver dump of the film (``snapshots/step_<n>.dmp``), indexed in
+        ``snapshots.csv``."""
         s = self.state
         path = self.rd.snapshot_path(s.step)
-        name = path.name
-        path.write_text(self._mesh_text(f"snapshot at step {s.step}, t = {s.tau * self.unit!r}"))
+        self.session.surface.dump(path)
         snaps.write({"step": s.step, "t": s.tau * self.unit, "t_minus_tp": self._since_pinch(s.tau),
-                     "phase": s.phase, "file": f"snapshots/{name}"})
+                     "phase": s.phase, "file": f"snapshots/{path.name}"})
         self.last_snapshot_tau = s.tau
 
     def check_stop(self, row: dict) -> None:
@@ -443,7 +463,10 @@ class Collapse:
             "v0": sc.v0, "ring_radius": sc.geometry.ring_radius, "time_unit": self.unit,
             "area_norm_initial": s.area_initial, "cuts_after_pinch": s.cuts, "integrator": sc.time.integrator,
             "dt": sc.time.dt * self.unit, "edge": sc.mesh.edge, "scene": sc.name,
-            "finished": now(),
+            "evolver_cpu_s": s.evolver_cpu_s, "python_cpu_s": s.python_cpu_s,
+            "cpu_s": s.evolver_cpu_s + s.python_cpu_s, "evolver_wait_s": s.evolver_wait_s,
+            "outside_evolver_share": 1 - s.evolver_wait_s / s.wall_s if s.wall_s > 0 else None,
+            "batches": s.batches, "finished": now(),
         }
 
 

@@ -134,6 +134,8 @@ class Evolver:
         self._salt = secrets.token_hex(4)
         self._buffer = ""
         self.banner = ""
+        self.wait_s = 0.0  # wall seconds spent waiting for Evolver's answers
+        self.batches = 0
         self.proc: subprocess.Popen[bytes] | None = None
         if not self.datafile.is_file():
             raise EvolverError(f"datafile not found: {self.datafile}", datafile=self.datafile)
@@ -146,10 +148,13 @@ class Evolver:
     def _start(self) -> None:
         self._transcript(f"### start {self.binary} {self.datafile}\n", flush=True)
         # Own session: a Ctrl-C in the terminal reaches Python only; Python kills us.
+        # And the kernel kills Evolver if Python dies without a chance to (SIGKILL):
+        # left alone at end of input, Evolver spins re-prompting forever.
         self.proc = subprocess.Popen(
-            [str(self.binary), "-p1", str(self.datafile)],
+            [str(self.binary), str(self.datafile)],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-            cwd=str(self.datafile.parent), start_new_session=True)
+            cwd=str(self.datafile.parent), start_new_session=True,
+            preexec_fn=_die_with_parent)
         _live.add(self)
         self._selector = selectors.DefaultSelector()
         self._selector.register(self.proc.stdout, selectors.EVENT_READ)
@@ -275,7 +280,13 @@ class Evolver:
             code = self._reap()
             raise EvolverDied(f"Evolver exited ({_exit_reason(code)}) before the batch was sent",
                               command=commands, tail=_tail(out), datafile=self.datafile) from None
-        out = self._read_until(marker, commands, timeout if timeout is not None else self.timeout)
+        t0 = time.monotonic()
+        try:
+            out = self._read_until(marker, commands,
+                                   timeout if timeout is not None else self.timeout)
+        finally:
+            self.wait_s += time.monotonic() - t0
+            self.batches += 1
         self._transcript(_elide_output(out) + marker + "\n", flush=True)
         text = out.replace("Enter command: ", "").replace("more> ", "")
         problems = []
@@ -304,7 +315,7 @@ class Evolver:
                     self._log.flush()
                 return out
             for prompt in _STUCK_PROMPTS:
-                if prompt in self._buffer[max(0, searched - len(prompt)):]:
+                if self._buffer.find(prompt, max(0, searched - len(prompt))) >= 0:
                     self._transcript(_elide_output(self._buffer), flush=True)
                     tail = _tail(self._buffer)
                     self.kill()
@@ -367,6 +378,17 @@ def _elide_input(payload: str, keep: int = 6) -> str:
     if len(lines) <= 2 * keep:
         return payload
     return "".join(lines[:keep]) + f"[... {len(lines) - keep - 1} more lines ...]\n" + lines[-1]
+
+
+def _die_with_parent() -> None:  # pragma: no cover - runs in the child
+    """In the child before exec: ask Linux for SIGKILL when the parent dies."""
+    try:
+        import ctypes
+
+        PR_SET_PDEATHSIG = 1
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    except (OSError, AttributeError):
+        pass  # not Linux: the atexit handler and the context manager remain
 
 
 def _exit_reason(code: int | None) -> str:

@@ -51,8 +51,13 @@ class Session:
                                allow_warnings=EXPECTED_WARNINGS)
         self.surface = Surface(self.evolver, labels)
 
-    def close(self) -> None:
+    def close(self) -> tuple[float, float, int]:
+        """Stop Evolver; returns (its CPU seconds, seconds waited for it, batches)."""
+        cpu = self.evolver.cpu_seconds()
+        wait, batches = self.evolver.wait_s, self.evolver.batches
+        self.surface.close()
         self.evolver.close()
+        return (cpu if math.isfinite(cpu) else 0.0), wait, batches
 
 
 class FilmDynamics:
@@ -79,9 +84,10 @@ class FilmDynamics:
         return self.session.surface
 
     # -- reading the film -----------------------------------------------------------
-    def refresh(self) -> None:
-        """Export the mesh and recompute SPB chains and contact angles."""
-        self.mesh = self.surface.export()
+    def refresh(self, mesh: Mesh | None = None) -> None:
+        """Export the mesh (or take ``mesh``, just exported) and recompute SPB chains
+        and contact angles."""
+        self.mesh = mesh if mesh is not None else self.surface.export()
         self.chains = spb_chains(self.mesh)
         self.contacts = contact_angles(self.mesh, self.chains)
 
@@ -119,11 +125,11 @@ class FilmDynamics:
         carry = carry_along(self.mesh, all_spb, all_disp, self.scene.mesh.carry_length)
         self.carried = len(carry.index)
         m = self.mesh
-        self.surface.set_positions(m.ids[idx], m.points[idx] + disp, axes="xz")
+        self.surface.set_positions(m.ids[idx], m.points[idx] + disp, axes="xz", defer=True)
         if len(carry.index):
             self.surface.set_positions(m.ids[carry.index],
-                                       m.points[carry.index] + carry.displacement)
-        self.relax()
+                                       m.points[carry.index] + carry.displacement, defer=True)
+        self.relax()  # sends the moves, the sweep and the export as one batch
 
     def restore(self, mesh: Mesh) -> None:
         """Put every vertex back where it was in ``mesh`` (same topology: within a step)."""
@@ -143,19 +149,23 @@ class FilmDynamics:
         self.steps_since_check += int(counts_as_step)
         check = force_check or self.steps_since_check >= r.check_every
         sweeps = indefinite = 0
-        for _ in range(min_sweeps):
+        for _ in range(min_sweeps - 1):
             indefinite += self.surface.relax_sweep(r.method, r.g_steps)
             sweeps += 1
-        self.refresh()
+        bad, mesh = self.surface.relax_and_export(r.method, r.g_steps)
+        indefinite += bad
+        sweeps += 1
+        self.refresh(mesh)
         residual = math.nan
         if check:
             self.steps_since_check = 0
             while True:
                 before_pts = self.mesh.points.copy()
                 before_cos = self._cos_all()
-                indefinite += self.surface.relax_sweep(r.method, r.g_steps)
+                bad, mesh = self.surface.relax_and_export(r.method, r.g_steps)
+                indefinite += bad
                 sweeps += 1
-                self.refresh()
+                self.refresh(mesh)
                 residual = self._change(before_pts, before_cos)
                 if residual <= r.tolerance or sweeps >= r.max_iterations:
                     break
@@ -234,4 +244,8 @@ class LoopState:
     remesh_total: dict = field(default_factory=lambda: {"refined": 0, "deleted": 0,
                                                         "swapped": 0})
     cuts: int = 0  # ribbon cuts after the pinch
+    evolver_cpu_s: float = 0.0  # CPU seconds of the Evolver processes so far
+    evolver_wait_s: float = 0.0  # wall seconds spent waiting for Evolver's answers
+    python_cpu_s: float = 0.0  # CPU seconds of this Python process (the run's part)
+    batches: int = 0
     status: str = "running"

@@ -1,21 +1,18 @@
 """Read the film's current mesh out of a running Evolver.
 
-The datafile's ``export_film`` procedure (``templates/_procedures.fe.j2``) prints::
-
-    @V <n>
-    <id> <x> <y> <z> <fixed> <ring> <on_c1> <on_c2> ...     (n lines)
-    @F <m>
-    <v1> <v2> <v3>                                        (m lines)
-    @B <k>
-    <tail> <head> <ring> <on_c1> <on_c2> ...               (k border edges)
-    @END
-
-:func:`parse_export` turns that text into a :class:`orchestrate.mesh.Mesh` whose
-``ids`` are Evolver's vertex ids; ring parameters are recovered from positions
-(``p1 = atan2(y, x)``). Lengths in ``R``.
+The datafile's ``export_film`` procedure (``templates/_procedures.fe.j2``), redirected
+to a file, writes native binary doubles: three counts (vertices, facets, border
+edges), then per vertex ``id x y z fixed ring on_c1 on_c2 ...``, per facet its three
+vertex ids, per border edge ``tail head ring on_c1 ...``. Binary keeps every bit of
+the coordinates and is read in microseconds; Evolver's text output would cost a
+flushed write per number. :func:`read_export` turns the file into a
+:class:`orchestrate.mesh.Mesh` whose ``ids`` are Evolver's vertex ids; ring
+parameters are recovered from positions (``p1 = atan2(y, x)``). Lengths in ``R``.
 """
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
@@ -26,57 +23,45 @@ class ExportError(ValueError):
     """The export text is not what ``export_film`` prints."""
 
 
-def _block(text: str, tag: str, end: str) -> tuple[int, str]:
-    start = text.find(tag)
-    if start < 0:
-        raise ExportError(f"expected a line starting with {tag!r} in Evolver's export")
-    line_end = text.index("\n", start)
-    try:
-        count = int(text[start + len(tag):line_end])
-    except ValueError:
-        raise ExportError(f"expected '{tag}<count>', got {text[start:line_end]!r}") from None
-    stop = text.find(end, line_end)
-    if stop < 0:
-        raise ExportError(f"expected {end!r} after the {tag.strip()} block")
-    return count, text[line_end + 1:stop]
+def read_export(path: Path, labels: tuple[str, ...]) -> Mesh:
+    """Read an ``export_film`` file for a film declaring the constraints ``labels``."""
+    data = np.fromfile(path, dtype=np.float64)
+    return parse_export(data, labels, str(path))
 
 
-def parse_export(text: str, labels: tuple[str, ...]) -> Mesh:
-    """Parse ``export_film`` output for a film declaring constraints ``labels``."""
-    nv, vtext = _block(text, "@V ", "@F ")
-    nf, ftext = _block(text, "@F ", "@B ")
-    nb, btext = _block(text, "@B ", "@END")
-    ncol = 6 + len(labels)
-    vals = np.array(vtext.split(), dtype=float)
-    if vals.size != nv * ncol:
-        raise ExportError(f"expected {nv} vertex lines of {ncol} numbers, got {vals.size} numbers")
-    vals = vals.reshape(nv, ncol)
+def parse_export(data: np.ndarray, labels: tuple[str, ...], name: str = "export") -> Mesh:
+    """Build the mesh from the doubles ``export_film`` wrote."""
+    if data.size < 3:
+        raise ExportError(f"{name}: expected 3 counts, got {data.size} numbers")
+    nv, nf, nb = (int(x) for x in data[:3])
+    vcol, bcol = 6 + len(labels), 3 + len(labels)
+    want = 3 + nv * vcol + nf * 3 + nb * bcol
+    if data.size != want:
+        raise ExportError(f"{name}: expected {want} numbers for {nv} vertices, {nf} facets, "
+                          f"{nb} border edges of {len(labels)} constraints; got {data.size}")
+    at = 3
+    vals = data[at:at + nv * vcol].reshape(nv, vcol)
+    at += nv * vcol
+    fvals = data[at:at + nf * 3].reshape(nf, 3).astype(int)
+    at += nf * 3
+    bvals = data[at:].reshape(nb, bcol).astype(int)
     ids = vals[:, 0].astype(int)
-    fvals = np.array(ftext.split(), dtype=int)
-    if fvals.size != nf * 3:
-        raise ExportError(f"expected {nf} facet lines of 3 vertex ids, got {fvals.size} ids")
     index = np.full(ids.max() + 1 if nv else 1, -1, dtype=int)
     index[ids] = np.arange(nv)
-    faces = index[fvals.reshape(nf, 3)]
+    faces = index[fvals]
     if (faces < 0).any():
-        raise ExportError("a facet names a vertex that was not exported")
+        raise ExportError(f"{name}: a facet names a vertex that was not exported")
     points = vals[:, 1:4].copy()
     ring = vals[:, 5].astype(int)
     param = np.where(ring > 0, np.arctan2(points[:, 1], points[:, 0]), np.nan)
     mesh = Mesh(points=points, faces=faces, labels=labels,
                 on=vals[:, 6:].astype(bool), ring=ring, param=param,
-                fixed=vals[:, 4].astype(bool), ids=ids,
-                edges=unique_edges(faces))
+                fixed=vals[:, 4].astype(bool), ids=ids, edges=unique_edges(faces))
     # Edge tags come from Evolver itself: border edges with their ring/constraints.
-    bcol = 3 + len(labels)
-    bvals = np.array(btext.split(), dtype=int)
-    if bvals.size != nb * bcol:
-        raise ExportError(f"expected {nb} border-edge lines of {bcol} numbers, got {bvals.size}")
-    bvals = bvals.reshape(nb, bcol)
     k = edge_index(mesh, index[bvals[:, :2]])
     if (k < 0).any():
         tail, head = bvals[np.flatnonzero(k < 0)[0], :2]
-        raise ExportError(f"border edge {tail}-{head} is not an edge of any facet")
+        raise ExportError(f"{name}: border edge {tail}-{head} is not an edge of any facet")
     mesh.edge_on = np.zeros((len(mesh.edges), len(labels)), bool)
     mesh.edge_ring = np.zeros(len(mesh.edges), int)
     mesh.edge_ring[k] = bvals[:, 2]

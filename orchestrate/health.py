@@ -23,7 +23,8 @@ check                  fails when                                          remed
 ``relaxation``         the convergence check ended above tolerance          re-relax
 =====================  ==================================================  ===========
 
-"Smaller step": the step is undone and redone as two half steps. "Remesh": undone,
+The facet checks (``inverted``, ``min_angle``) run every ``health.every`` steps, the
+others every step. "Smaller step": the step is undone and redone as two half steps. "Remesh": undone,
 mesh maintenance, redone. "Re-relax": more relaxation sweeps. Units: lengths in R,
 areas normalised like ``area_norm``.
 """
@@ -102,12 +103,23 @@ def folded_edges(mesh: Mesh, fold_deg: float) -> int:
 
 
 def check(mesh: Mesh, chains: list[SpbChain], cos_psi: np.ndarray, settings,
-          plate_half_thickness: float | None) -> Health:
-    """Geometric checks of one relaxed film (``settings``: the scene's ``[health]``)."""
+          plate_half_thickness: float | None, full: bool = True) -> Health:
+    """Geometric checks of one relaxed film (``settings``: the scene's ``[health]``).
+
+    The facet checks (angles, folds) cost most; with ``full=False`` they are skipped
+    (the loop runs them every ``health.every`` steps and on every retried step).
+    """
     h = Health()
     if not (np.isfinite(mesh.points).all() and np.isfinite(cos_psi).all()):
         h.fail("non_finite", "NaN or inf in the vertex coordinates or in cos Psi")
         return h
+    if full:
+        _facet_checks(mesh, settings, h)
+    _constraint_checks(mesh, chains, settings, plate_half_thickness, h)
+    return h
+
+
+def _facet_checks(mesh: Mesh, settings, h: Health) -> None:
     angles = facet_angles(mesh)
     h.min_angle_deg = float(np.nanmin(angles)) if angles.size else math.nan
     h.skinny = int(np.sum(angles.min(axis=1) < settings.skinny_deg))
@@ -118,6 +130,10 @@ def check(mesh: Mesh, chains: list[SpbChain], cos_psi: np.ndarray, settings,
     if h.inverted:
         h.fail("inverted", f"{h.inverted} edges between facets folded by more than "
                            f"{settings.fold_deg} deg")
+
+
+def _constraint_checks(mesh: Mesh, chains: list[SpbChain], settings,
+                       plate_half_thickness: float | None, h: Health) -> None:
     offsets = []
     for name, normal in MIRROR_NORMALS.items():
         if name not in mesh.labels:
@@ -153,7 +169,6 @@ def check(mesh: Mesh, chains: list[SpbChain], cos_psi: np.ndarray, settings,
     if h.spb_crossing:
         h.fail("spb_crossing", f"{h.spb_crossing} SPB vertices across the axis or the SPB "
                                "crosses itself")
-    return h
 
 
 def check_step(h: Health, area_change: float, predicted: float, relax_residual: float,
@@ -176,13 +191,10 @@ def _self_intersects(poly: np.ndarray) -> bool:
     if len(poly) < 4:
         return False
     a, d = poly[:-1], np.diff(poly, axis=0)
-    for i in range(len(a) - 2):
-        j = np.arange(i + 2, len(a))
-        den = d[i, 0] * d[j, 1] - d[i, 1] * d[j, 0]
-        r = a[j] - a[i]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            s = (r[:, 0] * d[j, 1] - r[:, 1] * d[j, 0]) / den
-            u = (r[:, 0] * d[i, 1] - r[:, 1] * d[i, 0]) / den
-        if np.any((np.abs(den) > 1e-300) & (s > 0) & (s < 1) & (u > 0) & (u < 1)):
-            return True
-    return False
+    i, j = np.triu_indices(len(a), k=2)
+    den = d[i, 0] * d[j, 1] - d[i, 1] * d[j, 0]
+    r = a[j] - a[i]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = (r[:, 0] * d[j, 1] - r[:, 1] * d[j, 0]) / den
+        u = (r[:, 0] * d[i, 1] - r[:, 1] * d[i, 0]) / den
+    return bool(np.any((np.abs(den) > 1e-300) & (s > 0) & (s < 1) & (u > 0) & (u < 1)))

@@ -9,7 +9,7 @@ Layout of ``runs/<scene-name>/`` (or ``--out DIR``)::
     run.log           the orchestrator's log
     timeseries.csv    one row per step (columns: orchestrate.dynamics.COLUMNS)
     spb.csv           SPB contours, long format: step, t, t_minus_tp, z, zeta, cos_psi
-    snapshots/        the film every so often, step_<n>.fe (Evolver datafiles)
+    snapshots/        Evolver dumps of the film every so often, step_<n>.dmp
     snapshots.csv     index of the snapshots: step, t, t_minus_tp, phase, file
     checkpoint.fe     the film at the last checkpoint (exact floats)
     checkpoint.json   the loop's state at that checkpoint
@@ -174,7 +174,7 @@ class RunDir:
     def snapshot_path(self, step: int) -> Path:
         d = self.path / "snapshots"
         d.mkdir(exist_ok=True)
-        return d / f"step_{step:07d}.fe"
+        return d / f"step_{step:07d}.dmp"
 
 
 def meta(scene_path: Path, argv: Iterable[str] | None = None) -> dict[str, Any]:

@@ -169,6 +169,7 @@ class HealthChecks:
                                  "allowed per step)", _positive)
     max_remedies: int = _f(3, "an integer >= 0 (remedies tried in a row before stopping)",
                            lambda k: k >= 0)
+    every: int = _f(10, "a positive integer (steps between the facet checks)", lambda k: k > 0)
 
 
 @dataclass(frozen=True)

@@ -8,13 +8,17 @@ film (the quarter, say); Evolver's film tension is 1.
 
 from __future__ import annotations
 
+import os
 import re
+import shutil
+import tempfile
+import weakref
 from pathlib import Path
 
 import numpy as np
 
 from orchestrate.driver import Evolver, EvolverError, pack_statements
-from orchestrate.film import parse_export
+from orchestrate.film import read_export
 from orchestrate.mesh import Mesh
 from orchestrate.paths import command_file
 
@@ -37,13 +41,31 @@ class Surface:
     def __init__(self, evolver: Evolver, labels: tuple[str, ...]):
         self.ev = evolver
         self.labels = labels
+        self._scratch = Path(tempfile.mkdtemp(prefix="film-", dir=_scratch_root()))
+        self._export = self._scratch / "export.bin"
+        self._cleanup = weakref.finalize(self, shutil.rmtree, str(self._scratch), True)
+        self._pending: list[str] = []  # deferred moves, sent with the next batch
         self.ev.run(f'quietload on; read "{command_file("film.cmd")}"', what="loading evolver/film.cmd")
         self._conj = False
 
     # -- state ----------------------------------------------------------------------
+    def _run(self, commands: str, allow: tuple[str, ...] = ()) -> str:
+        """Send deferred moves and ``commands`` as one batch."""
+        text = "\n".join(self._pending + [commands])
+        self._pending = []
+        return self.ev.run(text, allow=allow)
+
+    def _export_command(self) -> str:
+        return f'export_film >>> "{self._export}"'
+
     def export(self) -> Mesh:
-        """The current mesh (positions to 17 digits, Evolver's vertex ids)."""
-        return parse_export(self.ev.run("export_film"), self.labels)
+        """The current mesh (exact positions, Evolver's vertex ids)."""
+        self._run(self._export_command())
+        return read_export(self._export, self.labels)
+
+    def close(self) -> None:
+        """Remove the scratch files (the Evolver process is the caller's)."""
+        self._cleanup()
 
     def scalar(self, expr: str) -> float:
         """Evaluate one Evolver expression."""
@@ -65,13 +87,23 @@ class Surface:
         Returns True if Evolver found the Hessian not positive definite (the film is
         unstable, or far from equilibrium, for normal motions); the sweep still ran.
         """
+        return self._sweep(method, g_steps, export=False)[0]
+
+    def relax_and_export(self, method: str, g_steps: int = 20) -> tuple[bool, Mesh]:
+        """Deferred moves, one sweep and the export in a single batch (one round trip)."""
+        indefinite, _ = self._sweep(method, g_steps, export=True)
+        return indefinite, read_export(self._export, self.labels)
+
+    def _sweep(self, method: str, g_steps: int, export: bool) -> tuple[bool, None]:
         want_conj = method == "cg"
         if want_conj != self._conj:
-            self.ev.run("conj_grad on" if want_conj else "conj_grad off")
+            self._pending.append("conj_grad on" if want_conj else "conj_grad off")
             self._conj = want_conj
-        out = self.ev.run("quiet on; " + RELAX_COMMANDS[method].format(g_steps=g_steps) +
-                          "; quiet off", allow=[INDEFINITE])
-        return "WARNING 1825" in out
+        cmd = "quiet on; " + RELAX_COMMANDS[method].format(g_steps=g_steps) + "; quiet off"
+        if export:
+            cmd += "\n" + self._export_command()
+        out = self._run(cmd, allow=(INDEFINITE,))
+        return "WARNING 1825" in out, None
 
     def lowest_eigenvalue(self) -> float:
         """Lowest eigenvalue of the area Hessian for normal motions, with Evolver's
@@ -94,13 +126,25 @@ class Surface:
         return int(m.group(1))
 
     # -- moves ----------------------------------------------------------------------
-    def set_positions(self, ids: np.ndarray, points: np.ndarray, axes: str = "xyz") -> None:
-        """Move vertices ``ids`` to ``points`` (coordinates named in ``axes`` only)."""
-        cols = {"x": 0, "y": 1, "z": 2}
-        stmts = [f"vertex[{int(i)}].{a}:={p[cols[a]]:.17g}"
-                 for i, p in zip(ids, points) for a in axes]
-        if stmts:
-            self.ev.run(pack_statements(stmts))
+    def set_positions(self, ids: np.ndarray, points: np.ndarray, axes: str = "xyz",
+                      defer: bool = False) -> None:
+        """Move vertices ``ids`` to ``points`` (only x and z with ``axes="xz"``), with the
+        ``mv``/``mvxz`` procedures of ``evolver/film.cmd``; Python's float repr
+        round-trips exactly. ``defer``: send with the next batch instead of now."""
+        if len(ids) == 0:
+            return
+        if axes == "xyz":
+            stmts = [f"mv({i},{x!r},{y!r},{z!r})"
+                     for i, (x, y, z) in zip(ids.tolist(), points.tolist())]
+        elif axes == "xz":
+            stmts = [f"mvxz({i},{x!r},{z!r})"
+                     for i, (x, _, z) in zip(ids.tolist(), points.tolist())]
+        else:
+            raise ValueError(f"axes must be 'xyz' or 'xz', not {axes!r}")
+        if defer:
+            self._pending.append(pack_statements(stmts))
+        else:
+            self._run(pack_statements(stmts))
 
     def fix_plate(self, fixed: bool = True) -> None:
         """Hold the SPB (vertices on the plate) fixed while the film relaxes, or free it."""
@@ -139,3 +183,8 @@ class Surface:
     def command(self, text: str) -> str:
         """Send raw commands (escape hatch for tests and benchmarks)."""
         return self.ev.run(text)
+
+
+def _scratch_root() -> str | None:
+    """Where export files go: memory-backed /dev/shm when there is one."""
+    return "/dev/shm" if os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK) else None

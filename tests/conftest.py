@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import subprocess
+import time
 from pathlib import Path
 
 import pytest
@@ -39,11 +40,25 @@ def scene_file(tmp_path):
     return write
 
 
+def _evolvers_started_here(me: str, tmp_root: str) -> list[str]:
+    out = subprocess.run(["ps", "-eo", "pid,ppid,args"], capture_output=True, text=True).stdout
+    left = []
+    for ln in out.splitlines()[1:]:
+        parts = ln.split(None, 2)
+        if len(parts) < 3 or "evolver" not in parts[2].split()[0]:
+            continue
+        # a child of this pytest, or any Evolver working on a file under pytest's tmp dir
+        # (one started by a run subprocess that the test killed)
+        if parts[1] == me or tmp_root in parts[2]:
+            left.append(ln)
+    return left
+
+
 @pytest.fixture(scope="session", autouse=True)
-def no_leftover_evolvers():
+def no_leftover_evolvers(tmp_path_factory):
     """Fail the session if an Evolver started by the tests is still running."""
+    tmp_root = str(tmp_path_factory.getbasetemp())
     yield
-    me = str(os.getpid())
-    out = subprocess.run(["ps", "-eo", "pid,ppid,comm"], capture_output=True, text=True).stdout
-    left = [ln for ln in out.splitlines()[1:] if ln.split()[-1] == "evolver" and ln.split()[1] == me]
+    time.sleep(0.5)  # a killed run's Evolver gets its parent-death signal
+    left = _evolvers_started_here(str(os.getpid()), tmp_root)
     assert not left, f"Evolver processes outlived the tests: {left}"

@@ -171,7 +171,7 @@ def test_full_disk_stops_the_run_with_a_clear_error_and_valid_files(tmp_path):
         if (out / "timeseries.csv").exists():
             pd.read_csv(out / "timeseries.csv")
     finally:
-        subprocess.run(["umount", str(mnt)])
+        subprocess.run(["umount", "-l", str(mnt)])  # lazy: never leave it mounted
 
 
 def test_hand_edited_datafile_with_a_syntax_error_names_file_and_line(tmp_path, capsys):
