@@ -167,7 +167,7 @@ def _read_table(file: Path, columns: tuple[str, ...]) -> pd.DataFrame:
     if missing:
         raise RunError(f"{file}: missing column(s) {', '.join(missing)}; "
                        f"found {', '.join(map(str, df.columns))}")
-    text = {"phase", "file"}
+    text = {"phase", "file", "health"}  # the text columns; all others are numbers
     for col in df.columns:
         if col in text:
             continue

@@ -3,11 +3,13 @@
 // Usage: read "evolver/film.cmd" after loading the datafile, then call:
 //   stretch_film(f)         scale z of every vertex and of the rings by f (zring *= f);
 //                           ring vertices follow their boundary parametrisation
-//   remesh_edges(emin,emax,q) refine edges longer than emax, then delete edges
-//                           shorter than emin or shorter than q times the longest
-//                           edge of their facets (needles); edges between two fixed
-//                           vertices are kept. Prints "@EDGES <added> <removed>"
-//                           (vertex counts)
+//   remesh_edges(emin,emax,q,enear,ynear)
+//                           refine edges longer than emax, and edges longer than
+//                           enear that come below y = ynear (near the plate, so near
+//                           the SPB); then delete edges shorter than emin or shorter
+//                           than q times the longest edge of their facets (needles);
+//                           edges between two fixed vertices are kept. Prints
+//                           "@EDGES <added> <removed>" (vertex counts)
 //   smooth_film(a)          equiangulate, then vertex-average the free vertices once
 //                           if a = 1; prints "@SMOOTH <swapped> <averaged>"
 //   mv(id, x, y, z)         move vertex id to (x, y, z)
@@ -20,11 +22,12 @@ procedure stretch_film(real fac) {
   recalc
 }
 
-procedure remesh_edges(real emin, real emax, real needle) {
+procedure remesh_edges(real emin, real emax, real needle, real enear, real ynear) {
   local nv0;
   local nv1;
   nv0 := vertex_count;
   refine edge where length > emax;
+  refine edge ee where ee.length > enear and min(ee.vertex, y) < ynear;
   nv1 := vertex_count;
   delete edge where length < emin;
   delete edge ee where ee.length < needle*max(ee.facet ff, max(ff.edge, length));

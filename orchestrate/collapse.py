@@ -39,7 +39,7 @@ COLUMNS = ["step", "t", "t_minus_tp", "dt", "phase", "area_norm", "area_axisym_n
            "spb_length", "vertices", "facets", "relax_iterations", "relax_residual",
            "refined", "deleted", "swapped", "carried", "clamped", "rejected", "area_change",
            "area_change_predicted", "min_angle_deg", "skinny_facets", "inverted_facets",
-           "max_offset", "plate_gap", "health", "remedies", "wall_s"]
+           "max_offset", "plate_gap", "stiffness_dt", "health", "remedies", "wall_s"]
 SPB_COLUMNS = ["step", "t", "t_minus_tp", "chain", "z", "zeta", "cos_psi"]
 SNAPSHOT_COLUMNS = ["step", "t", "t_minus_tp", "phase", "file"]
 
@@ -184,8 +184,9 @@ class Collapse:
         return (tau - s.tau_pinch) * self.unit if math.isfinite(s.tau_pinch) else math.nan
 
     def predicted_area_change(self, dt: float) -> float:
-        """Dissipation balance: ``-dt sum_i v_i cos(Psi_i) l_i`` over the moving SPB
-        vertices, normalised like ``area_norm`` (dt in R/v0)."""
+        """``-dt sum_i v_i cos(Psi_i) l_i`` over the moving SPB vertices of the current
+        film, normalised like ``area_norm`` (dt in R/v0): the area change the friction
+        law dissipates at this instant."""
         total = 0.0
         for ca in self.film.contacts:
             mask = ca.chain.movable(self.film.mesh)
@@ -234,7 +235,8 @@ class Collapse:
         previous = _catch_sigint(self)
         try:
             if not resume:
-                series.write(self.observe(None, None, math.nan, math.nan))
+                series.write({**self.observe(None, None, math.nan, math.nan), "health": "ok",
+                              "remedies": 0})
                 for r in self.spb_rows():
                     spb.write(r)
                 self.snapshot(snaps)
@@ -275,6 +277,7 @@ class Collapse:
         """One time step, checked (orchestrate.health) and remedied if need be; then
         mesh maintenance, records, stopping tests."""
         sc, s = self.scene, self.state
+        stiff = self.film.stiffness() if self.film.law else 0.0
         result, health, remedies, area_change, predicted = self.checked_step(s.dt)
         f = self.film
         s.step += 1
@@ -285,10 +288,10 @@ class Collapse:
             s.status = (f"health check {health.failed[0]} failed at step {s.step} after "
                         f"{remedies} remedies: {health.describe()}")
         elif sc.mesh.remesh_every and s.step % sc.mesh.remesh_every == 0:
-            counts = f.remesh()
+            counts = f.remesh(near_spb=s.phase == "collapse")
         self.area_prev = f.mesh.area() * self.scale
         row = self.observe(result, counts, area_change, predicted)
-        row.update(health.row(), remedies=remedies)
+        row.update(health.row(), remedies=remedies, stiffness_dt=stiff * result.dt)
         neck = row["neck_radius"]
         series.write(row)
         if s.step % sc.output.spb_every == 0:
@@ -325,6 +328,15 @@ class Collapse:
                 return result, health, remedies, area_change, predicted
             remedies += 1
             remedy = REMEDY[health.failed[0]]
+            if self.state.phase == "post_pinch" and remedy == "remesh" and remedies > 1 \
+                    and self.cut_at_contact(health.bad_vertices):
+                # The step stands; the cut changed the topology, so it cannot be undone:
+                # the film after the cut is checked, and a failure now stops the run.
+                log.warning("step %d: %s; remedy %d: cut the film lying on the plate at the "
+                            "SPB end", self.state.step + 1, health.describe(), remedies)
+                health = check(f.mesh, f.chains, f._cos_all(), sc.health,
+                               sc.plate.thickness / 2, full=True)
+                return result, health, remedies, area_change, predicted
             log.warning("step %d: %s; remedy %d: %s", self.state.step + 1, health.describe(),
                         remedies, remedy.replace("_", " "))
             if remedy == "re_relax":
@@ -336,21 +348,23 @@ class Collapse:
                 continue
             f.restore(before)
             if remedy == "remesh":
-                f.remesh()
+                f.remesh(near_spb=self.state.phase == "collapse")
                 self.area_prev = f.mesh.area() * self.scale
             else:
                 substeps *= 2
 
     def _substeps(self, dt: float, n: int):
         """``n`` integrator steps of ``dt / n``; returns the combined result and the
-        predicted area change (sum of each substep's dissipation balance)."""
-        predicted = 0.0
-        total = 0.0
+        predicted area change: the dissipation ``-sum v cos(Psi) l`` integrated over
+        each substep by the trapezoidal rule on the relaxed films before and after."""
+        predicted = total = 0.0
         rejected = 0
+        rate = self.predicted_area_change(1.0)
         for _ in range(n):
-            rate = self.predicted_area_change(1.0)
             r = self.integrator.step(self.film, dt / n)
-            predicted += rate * r.dt
+            after = self.predicted_area_change(1.0)
+            predicted += 0.5 * (rate + after) * r.dt
+            rate = after
             total += r.dt
             rejected += r.rejected
         return StepResult(total, r.dt_next, r.error, rejected, r.evaluations * n), predicted
@@ -413,7 +427,7 @@ class Collapse:
             start=f"the film cut at the neck at step {s.step}, t_p = {s.tau_pinch * self.unit!r}"))
         s.phase = "post_pinch"
         self._open(self.rd.file("pinched.fe"))
-        self.film.relax(force_check=True, min_sweeps=2)
+        self.film.relax(force_check=True, min_sweeps=3, first="hessian_seek")
         self.area_prev = self.film.mesh.area() * self.scale
         if self.scene.stop.after_pinch == 0:
             s.status = "ok"
@@ -439,19 +453,47 @@ class Collapse:
             if close.size == 0:
                 continue
             reach = int(close.min())
-            cut = zip_ribbon(mesh, ch.vertices, reach,
-                             self.scene.plate.thickness / 2, width=r)
-            zring = self.session.surface.scalar("zring")
-            self.state.cuts += 1
-            log.info("zip at step %d: SPB within %g of x = 0 at z = %.4f", self.state.step, r,
-                     float(mesh.points[ch.vertices[reach], 2]))
-            self.rd.write_text("zipped.fe", render_scene(
-                self.scene, cut, zring=zring,
-                start=f"the film after cut {self.state.cuts} at step {self.state.step}"))
-            self._open(self.rd.file("zipped.fe"))
-            self.film.relax(force_check=True, min_sweeps=2)
-            self.area_prev = self.film.mesh.area() * self.scale
+            self._cut(ch, reach, f"SPB within {r:g} of x = 0 at "
+                                 f"z = {float(mesh.points[ch.vertices[reach], 2]):.4f}")
             return
+
+    def cut_at_contact(self, bad: np.ndarray) -> bool:
+        """After the pinch, a fold or a needle that remeshing cannot mend next to the SPB
+        end is film folded flat onto the plate: the ribbon there has closed. Cut it as
+        :meth:`zip_if_needed` does, at the first SPB vertex beyond the bad facets.
+        Returns False (nothing done) when the bad facets are not at the SPB end."""
+        r = self.scene.stop.pinch_radius
+        mesh = self.film.mesh
+        for ch in self.film.chains:
+            if ch.mirror_end != "mirror_x" or not len(bad):
+                continue
+            end = mesh.points[ch.vertices[-1]]
+            near = bad[np.linalg.norm(mesh.points[bad] - end, axis=1) < 2 * r]
+            if near.size == 0:
+                continue
+            reach_z = float(mesh.points[near, 2].max())
+            above = np.flatnonzero((mesh.points[ch.vertices, 2] >= reach_z - 1e-12)
+                                   & (mesh.ring[ch.vertices] == 0))
+            above = above[(above > 0) & (above < len(ch.vertices) - 1)]
+            if above.size == 0:
+                return False
+            self._cut(ch, int(above.max()), f"the film folded onto the plate at z = {reach_z:.4f}")
+            return True
+        return False
+
+    def _cut(self, chain, reach: int, why: str) -> None:
+        mesh = self.film.mesh
+        cut = zip_ribbon(mesh, chain.vertices, reach, self.scene.plate.thickness / 2,
+                         width=self.scene.stop.pinch_radius)
+        zring = self.session.surface.scalar("zring")
+        self.state.cuts += 1
+        log.info("cut %d at step %d: %s", self.state.cuts, self.state.step, why)
+        self.rd.write_text("zipped.fe", render_scene(
+            self.scene, cut, zring=zring,
+            start=f"the film after cut {self.state.cuts} at step {self.state.step}"))
+        self._open(self.rd.file("zipped.fe"))
+        self.film.relax(force_check=True, min_sweeps=3, first="hessian_seek")
+        self.area_prev = self.film.mesh.area() * self.scale
 
     def summary(self) -> dict:
         s, sc = self.state, self.scene

@@ -33,18 +33,22 @@ from orchestrate.static import relax_static
 log = logging.getLogger(__name__)
 
 
-def probe(d: float, edge: float, workdir: Path) -> dict:
-    """Relax the eighth catenoid at half-separation ``d`` (in R) and report stability."""
+#: The film probed by default: one eighth of the catenoid.
+EIGHTH_CATENOID = {"symmetry": {"mirrors": ["x", "y", "z"]}}
+
+
+def probe(d: float, edge: float | None, workdir: Path, base: dict | None = None) -> dict:
+    """Relax the film of ``base`` (a scene table, default the eighth catenoid; its SPB,
+    if any, free) at half-separation ``d`` (in R) and report its stability."""
     start = min(d, D_CRITICAL * (1 - 1e-9))
     stretch = d / start - 1.0
-    scene = scene_from_dict({
-        "name": "critical_probe",
-        "geometry": {"half_separation": start},
-        "symmetry": {"mirrors": ["x", "y", "z"]},
-        "stretch": {"factor": stretch},
-        "mesh": {"edge": edge},
-        "relax": {"method": "hessian_seek", "tolerance": 1e-9, "max_iterations": 40},
-    }, workdir / "critical_probe.toml")
+    data = {k: (dict(v) if isinstance(v, dict) else v)
+            for k, v in (base or EIGHTH_CATENOID).items() if k not in ("friction", "stop")}
+    data.update(name="critical_probe", stretch={"factor": stretch})
+    data["geometry"] = {**data.get("geometry", {}), "half_separation": start}
+    data["mesh"] = {**data.get("mesh", {}), **({"edge": edge} if edge else {})}
+    data["relax"] = {"method": "hessian_seek", "tolerance": 1e-9, "max_iterations": 40}
+    scene = scene_from_dict(data, workdir / "critical_probe.toml")
     fe = workdir / "critical_probe.fe"
     fe.write_text(render_scene(scene))
     report = relax_static(scene, fe, None)
@@ -53,19 +57,21 @@ def probe(d: float, edge: float, workdir: Path) -> dict:
     return report
 
 
-def critical_separation(edge: float, lo: float = 0.60, hi: float = 0.70, tol: float = 1e-4,
-                        workdir: Path | None = None) -> dict:
-    """Bisect ``[lo, hi]`` (stable at ``lo``, unstable at ``hi``) to ``tol`` in d/R."""
+def critical_separation(edge: float | None, lo: float = 0.60, hi: float = 0.70,
+                        tol: float = 1e-4, workdir: Path | None = None,
+                        base: dict | None = None) -> dict:
+    """Bisect ``[lo, hi]`` (stable at ``lo``, unstable at ``hi``) to ``tol`` in d/R, for
+    the film of ``base`` (default the eighth catenoid) at mesh ``edge`` (None: base's)."""
     t0 = time.monotonic()
     with tempfile.TemporaryDirectory() as tmp:
         wd = Path(workdir or tmp)
-        low, high = probe(lo, edge, wd), probe(hi, edge, wd)
+        low, high = probe(lo, edge, wd, base), probe(hi, edge, wd, base)
         if not low["stable"] or high["stable"]:
             raise RuntimeError(f"edge {edge}: [{lo}, {hi}] does not bracket the fold "
                                f"(stable at lo: {low['stable']}, at hi: {high['stable']})")
         while hi - lo > tol:
             mid = 0.5 * (lo + hi)
-            r = probe(mid, edge, wd)
+            r = probe(mid, edge, wd, base)
             log.info("edge %g: d = %.6f %s (lowest eigenvalue %.4g)", edge, mid,
                      "stable" if r["stable"] else "unstable", r.get("lowest_eigenvalue", math.nan))
             if r["stable"]:
@@ -73,7 +79,7 @@ def critical_separation(edge: float, lo: float = 0.60, hi: float = 0.70, tol: fl
             else:
                 hi, high = mid, r
     d_c = 0.5 * (lo + hi)
-    return {"edge": edge, "vertices": low["vertices"], "d_critical": d_c,
+    return {"edge": low["edge"], "vertices": low["vertices"], "d_critical": d_c,
             "bracket": [lo, hi], "error": d_c - D_CRITICAL,
             "eigenvalue_below": low["lowest_eigenvalue"],
             "eigenvalue_above": high.get("lowest_eigenvalue"),

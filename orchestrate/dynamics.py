@@ -24,6 +24,7 @@ import numpy as np
 from orchestrate.contact import ContactAngles, contact_angles
 from orchestrate.driver import Evolver
 from orchestrate.friction import FrictionLaw
+from orchestrate.health import facet_angles
 from orchestrate.mesh import MIRROR_NORMALS, Mesh
 from orchestrate.remesh import (RemeshCounts, carry_along, local_edge_length,
                                 place_new_spb_vertices)
@@ -109,6 +110,19 @@ class FilmDynamics:
             vel[k] = self.law.speed(ca.cos_psi[i]) * ca.normal[i]
         return self.mesh.points[idx].copy(), vel, local_edge_length(self.mesh, idx)
 
+    def stiffness(self) -> float:
+        """Decay rate of the fastest SPB wiggle the mesh can hold (1 / (R/v0)).
+
+        A wiggle of wavenumber k moves the contact angle by ``d cos Psi = -k dX``
+        (the film near the SPB is a harmonic graph over the plate), so it decays at
+        ``lambda = v'(c) k``; the mesh holds ``k <= pi / l`` with ``l`` the SPB spacing.
+        Explicit steps are stable while ``dt * lambda < 2``.
+        """
+        rates = [self.law.slope(ca.cos_psi[m]) * np.pi / ca.length[m]
+                 for ca in self.contacts for m in [ca.chain.movable(self.mesh) & (ca.length > 0)]]
+        rates = np.concatenate(rates) if rates else np.zeros(0)
+        return float(rates.max()) if rates.size else 0.0
+
     # -- moving it ------------------------------------------------------------------
     def move_spb(self, targets: np.ndarray) -> None:
         """Move the moving SPB vertices to ``targets`` (in the plate), carry the nearby
@@ -140,17 +154,19 @@ class FilmDynamics:
         self.refresh()
 
     def relax(self, force_check: bool = False, min_sweeps: int = 1,
-              counts_as_step: bool = True) -> RelaxStats:
+              counts_as_step: bool = True, first: str | None = None) -> RelaxStats:
         """Relax with the SPB fixed; every ``relax.check_every`` steps (or if
         ``force_check``) repeat sweeps until the largest change of ``cos Psi`` and of
         any vertex position (in mean edge lengths) over one sweep is below
-        ``relax.tolerance``."""
+        ``relax.tolerance``. ``first``: the method of the first ``min_sweeps - 1``
+        sweeps (``hessian_seek`` after a cut: its line search never raises the area,
+        where a plain Newton step from far away can send the film flying)."""
         r = self.scene.relax
         self.steps_since_check += int(counts_as_step)
         check = force_check or self.steps_since_check >= r.check_every
         sweeps = indefinite = 0
         for _ in range(min_sweeps - 1):
-            indefinite += self.surface.relax_sweep(r.method, r.g_steps)
+            indefinite += self.surface.relax_sweep(first or r.method, r.g_steps)
             sweeps += 1
         bad, mesh = self.surface.relax_and_export(r.method, r.g_steps)
         indefinite += bad
@@ -188,14 +204,27 @@ class FilmDynamics:
             and now.size else 0.0
         return max(moved, dcos)
 
-    def remesh(self) -> RemeshCounts:
-        """Mesh maintenance (see :mod:`orchestrate.remesh`), then relax."""
+    def remesh(self, near_spb: bool = True) -> RemeshCounts:
+        """Mesh maintenance (see :mod:`orchestrate.remesh`), then relax.
+
+        ``near_spb``: refine near the plate to ``mesh.spb_edge_max``. The loop turns it
+        off after the pinch, and deletes edges up to ``mesh.post_pinch_edge_min``: the
+        film lying flat on the plate at the SPB end would otherwise gather small
+        facets that the advancing end folds over.
+
+        Equiangulation and vertex averaging run only when edges were refined or deleted
+        or a facet angle is below ``mesh.smooth_angle_deg``: smoothing a good mesh
+        would move vertices for nothing, and a film at rest would never settle.
+        """
         s, m = self.surface, self.scene.mesh
         has_plate = self.scene.plate is not None
         old_spb = {int(self.mesh.ids[i]) for ch in self.chains for i in ch.vertices}
         if has_plate:
             s.fix_plate(False)  # so that short SPB edges merge too
-        refined, deleted = s.remesh_edges(m.edge_min, m.edge_max, m.needle)
+        near_y = (self.scene.plate.thickness / 2 + m.spb_band) if has_plate else -1e30
+        near_edge = (m.spb_edge_max or m.edge_max) if near_spb else m.edge_max
+        edge_min = m.edge_min if near_spb else max(m.edge_min, m.post_pinch_edge_min)
+        refined, deleted = s.remesh_edges(edge_min, m.edge_max, m.needle, near_edge, near_y)
         if has_plate:
             s.fix_plate(True)
             if refined:
@@ -203,10 +232,13 @@ class FilmDynamics:
                 idx, where = place_new_spb_vertices(self.mesh, self.chains, old_spb)
                 if len(idx):
                     s.set_positions(self.mesh.ids[idx], where, axes="xz")
-        swapped, averaged = s.smooth(average=True)
-        sweeps = self.relax_stats.iterations
-        self.relax(counts_as_step=False)
-        self.relax_stats.iterations += sweeps
+        swapped = averaged = 0
+        if refined or deleted or facet_angles(self.mesh).min() < m.smooth_angle_deg:
+            swapped, averaged = s.smooth(average=True)
+        if refined or deleted or swapped or averaged:
+            sweeps = self.relax_stats.iterations
+            self.relax(counts_as_step=False)
+            self.relax_stats.iterations += sweeps
         return RemeshCounts(refined, deleted, swapped, averaged)
 
 

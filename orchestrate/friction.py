@@ -47,6 +47,13 @@ class FrictionLaw:
         c = np.clip(np.asarray(cos_psi, float), -1.0, 1.0)
         return np.sign(c) * np.abs(c) ** (1.0 / float(self.exponent))
 
+    def slope(self, cos_psi: np.ndarray, floor: float = 1e-6) -> np.ndarray:
+        """``dv/dc = |c|^(1/n - 1) / n`` (in v0): how fast the speed answers the angle;
+        ``|c|`` is floored so that it stays finite for ``n > 1`` at ``c = 0``."""
+        c = np.maximum(np.abs(np.asarray(cos_psi, float)), floor)
+        p = 1.0 / float(self.exponent)
+        return p * np.minimum(c, 1.0) ** (p - 1.0)
+
     def dissipation(self, cos_psi: np.ndarray) -> np.ndarray:
         """Power per unit SPB length per unit tension: ``v cos Psi`` (>= 0), in ``v0``."""
         return self.speed(cos_psi) * np.clip(np.asarray(cos_psi, float), -1.0, 1.0)

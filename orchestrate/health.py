@@ -19,7 +19,8 @@ check                  fails when                                          remed
 ``min_angle``          the smallest facet angle is below ``min_angle_deg``  remesh
 ``area_increase``      the area grew by more than ``area_tol`` in a step    smaller step
 ``dissipation``        ``|dA - dA_pred| > balance_tol |dA_pred|`` (when     smaller step
-                       ``|dA_pred|`` exceeds 1e-9)
+                       ``|dA_pred|`` exceeds ``balance_floor``: below it
+                       the change is lost in the relaxation's error)
 ``relaxation``         the convergence check ended above tolerance          re-relax
 =====================  ==================================================  ===========
 
@@ -55,6 +56,7 @@ class Health:
     max_offset: float = 0.0  # largest distance off a constraint plane (R)
     plate_gap: float = math.nan  # lowest free vertex above the plate face (R; < 0: below)
     spb_crossing: int = 0
+    bad_vertices: np.ndarray = field(default_factory=lambda: np.zeros(0, int))  # of bad facets
     failed: list[str] = field(default_factory=list)
     detail: dict[str, str] = field(default_factory=dict)
 
@@ -69,7 +71,7 @@ class Health:
         return {"min_angle_deg": self.min_angle_deg, "skinny_facets": self.skinny,
                 "inverted_facets": self.inverted, "max_offset": self.max_offset,
                 "plate_gap": self.plate_gap,
-                "health": ",".join(self.failed) or "ok"}
+                "health": "+".join(dict.fromkeys(self.failed)) or "ok"}
 
 
 def facet_angles(mesh: Mesh) -> np.ndarray:
@@ -86,6 +88,11 @@ def facet_angles(mesh: Mesh) -> np.ndarray:
 
 def folded_edges(mesh: Mesh, fold_deg: float) -> int:
     """Interior edges whose two facets' normals differ by more than ``fold_deg``."""
+    return len(folded_facet_pairs(mesh, fold_deg))
+
+
+def folded_facet_pairs(mesh: Mesh, fold_deg: float) -> np.ndarray:
+    """(k, 2) facet indices of the pairs that share an edge and are folded."""
     f = mesh.faces
     p = mesh.points
     n = np.cross(p[f[:, 1]] - p[f[:, 0]], p[f[:, 2]] - p[f[:, 0]])
@@ -97,9 +104,10 @@ def folded_edges(mesh: Mesh, fold_deg: float) -> int:
     k, o = keys[order], owner[order]
     pair = np.flatnonzero(k[1:] == k[:-1])
     if pair.size == 0:
-        return 0
+        return np.zeros((0, 2), int)
     cos = np.einsum("ij,ij->i", n[o[pair]], n[o[pair + 1]])
-    return int(np.sum(cos < math.cos(math.radians(fold_deg))))
+    bad = pair[cos < math.cos(math.radians(fold_deg))]
+    return np.stack([o[bad], o[bad + 1]], axis=1)
 
 
 def check(mesh: Mesh, chains: list[SpbChain], cos_psi: np.ndarray, settings,
@@ -126,7 +134,10 @@ def _facet_checks(mesh: Mesh, settings, h: Health) -> None:
     if not math.isfinite(h.min_angle_deg) or h.min_angle_deg < settings.min_angle_deg:
         h.fail("min_angle", f"smallest facet angle {h.min_angle_deg:.3g} deg "
                             f"< {settings.min_angle_deg} deg")
-    h.inverted = folded_edges(mesh, settings.fold_deg)
+    pairs = folded_facet_pairs(mesh, settings.fold_deg)
+    h.inverted = len(pairs)
+    bad = np.union1d(pairs.ravel(), np.flatnonzero(angles.min(axis=1) < settings.min_angle_deg))
+    h.bad_vertices = np.unique(mesh.faces[bad.astype(int)].ravel()) if bad.size else h.bad_vertices
     if h.inverted:
         h.fail("inverted", f"{h.inverted} edges between facets folded by more than "
                            f"{settings.fold_deg} deg")
@@ -176,7 +187,8 @@ def check_step(h: Health, area_change: float, predicted: float, relax_residual: 
     """The checks on a step's outcome (area and dissipation balance, relaxation)."""
     if math.isfinite(area_change) and area_change > settings.area_tol:
         h.fail("area_increase", f"area grew by {area_change:.3g} (tolerance {settings.area_tol:g})")
-    if math.isfinite(predicted) and abs(predicted) > 1e-9 and math.isfinite(area_change):
+    if math.isfinite(predicted) and abs(predicted) > settings.balance_floor \
+            and math.isfinite(area_change):
         err = abs(area_change - predicted) / abs(predicted)
         if err > settings.balance_tol:
             h.fail("dissipation", f"dA = {area_change:.3g} vs -dt sum v cos(Psi) l = "

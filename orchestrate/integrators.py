@@ -15,7 +15,11 @@ remeshing inside a step). Times in ``R/v0``, lengths in ``R``.
   ``err = max |X+_heun - X+_euler| = dt/2 max|V(X*) - V(X)|``; a step is accepted if
   ``err <= error_tolerance`` and the next ``dt`` is ``0.9 dt sqrt(tol/err)`` (clamped to
   [0.2, 2] times ``dt`` and to ``[dt_min, dt_max]``). Independently, no SPB vertex
-  may move more than ``max_move`` times its shortest edge in one step.
+  may move more than ``max_move`` times its shortest edge in one step, and
+  ``dt * lambda <= 1.8`` with ``lambda`` the decay rate of the fastest SPB wiggle the
+  mesh holds (``FilmDynamics.stiffness``): both Euler and Heun amplify that wiggle
+  when ``dt * lambda > 2``. Near ``Psi = pi/2`` the error estimate alone does not see
+  it: a film at rest would keep a small saw-tooth along its SPB.
 """
 
 from __future__ import annotations
@@ -35,6 +39,9 @@ class SpbSystem(Protocol):
 
     def move_spb(self, targets: np.ndarray) -> None:
         """Move the movable SPB vertices to ``targets`` and relax the film."""
+
+    def stiffness(self) -> float:
+        """Largest decay rate of an SPB wiggle on this mesh (1/time): see dynamics."""
 
 
 @dataclass
@@ -98,7 +105,8 @@ class Adaptive(Heun):
         evaluations = 0
         while True:
             x, v, edge = system.spb_state()
-            dt = max(self.dt_min, min(dt, self.dt_max,
+            stable = 1.8 / system.stiffness() if system.stiffness() > 0 else math.inf
+            dt = max(self.dt_min, min(dt, self.dt_max, stable,
                                       self.limit(dt, np.linalg.norm(v, axis=1), edge)))
             _, err = self._attempt(system, dt)
             evaluations += 2

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import csv
 import datetime as _dt
+import io
 import json
 import math
 import os
@@ -223,7 +224,7 @@ class CsvLog:
         else:
             self._fh = open(path, "w", newline="", encoding="utf-8")
             self._fh.write(",".join(columns) + "\n")
-        self._writer = csv.writer(self._fh)
+        self._writer = csv.writer(self._fh, lineterminator="\n")
         self._pending = 0
 
     def write(self, row: dict[str, Any]) -> None:
@@ -271,8 +272,7 @@ def truncate_csv(path: Path, last_step: int) -> None:
             break
         kept.append(r)
         previous = step
-    text = ",".join(head) + "\n" + "".join(",".join(r) + "\n" for r in kept)
-    write_atomic(path, text)
+    write_atomic(path, _csv_text([head] + kept))
 
 
 def fill_since_pinch(path: Path, t_pinch: float) -> None:
@@ -289,4 +289,10 @@ def fill_since_pinch(path: Path, t_pinch: float) -> None:
     for r in rows[1:]:
         if r and r[kt] != "":
             r[kp] = repr(float(r[kt]) - t_pinch)
-    write_atomic(path, "".join(",".join(r) + "\n" for r in rows))
+    write_atomic(path, _csv_text(rows))
+
+
+def _csv_text(rows: list[list[str]]) -> str:
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerows(rows)
+    return buf.getvalue()

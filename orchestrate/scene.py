@@ -112,8 +112,17 @@ class MeshSpec:
                           lambda g: 1 <= g <= 4)
     carry_length: float = _f(0.1, "a number >= 0 (R): free vertices this close to the SPB "
                                   "move with it", _nonneg)
+    spb_edge_max: float = _f(0.0, "a number >= 0 (R): longest edge allowed within spb_band "
+                                  "of the plate face, near the SPB (0: edge_max)", _nonneg)
+    post_pinch_edge_min: float = _f(0.02, "a number >= 0 (R): edge_min after the pinch",
+                                    _nonneg)
+    spb_band: float = _f(0.1, "a number >= 0 (R): height above the plate face where "
+                              "spb_edge_max applies", _nonneg)
     needle: float = _f(0.2, "a number in [0, 0.5): delete edges shorter than this fraction "
                             "of the longest edge of their facets", lambda q: 0 <= q < 0.5)
+    smooth_angle_deg: float = _f(15.0, "a number in [0, 60): equiangulate and vertex-average "
+                                       "when a facet angle is below it (deg)",
+                                 lambda a: 0 <= a < 60)
     remesh_every: int = _f(5, "an integer >= 0 (steps between mesh maintenance; 0 = never)",
                            lambda k: k >= 0)
 
@@ -129,8 +138,8 @@ class TimeStepping:
     dt_max: float = _f(0.05, "a positive number (R/v0)", _positive)
     error_tolerance: float = _f(1e-5, "a positive number (R): local error per step, adaptive",
                                 _positive)
-    max_move: float = _f(0.25, "a number in (0, 1]: largest SPB move per step, in local "
-                               "edge lengths", lambda x: 0 < x <= 1)
+    max_move: float = _f(0.1, "a number in (0, 1]: largest SPB move per step, in local "
+                              "edge lengths (adaptive)", lambda x: 0 < x <= 1)
 
 
 @dataclass(frozen=True)
@@ -163,10 +172,12 @@ class HealthChecks:
     penetration_tol: float = _f(1e-3, "a positive number (R): how far a free vertex may dip "
                                       "below the plate face (contact) before it is an error",
                                 _positive)
-    area_tol: float = _f(1e-9, "a positive number (largest area growth per step allowed, "
+    area_tol: float = _f(1e-8, "a positive number (largest area growth per step allowed, "
                                "normalised area)", _positive)
     balance_tol: float = _f(0.5, "a positive number (relative dissipation balance error "
                                  "allowed per step)", _positive)
+    balance_floor: float = _f(1e-7, "a positive number (normalised area): the balance is "
+                                    "checked on steps dissipating more than this", _positive)
     max_remedies: int = _f(3, "an integer >= 0 (remedies tried in a row before stopping)",
                            lambda k: k >= 0)
     every: int = _f(10, "a positive integer (steps between the facet checks)", lambda k: k > 0)
@@ -206,6 +217,7 @@ class Scene:
     name: str
     path: Path
     description: str = ""
+    preset: str = "standard"
     template: str = ""
     datafile: Path | None = None
     geometry: Geometry = field(default_factory=Geometry)
@@ -244,7 +256,22 @@ SECTIONS = {"geometry": Geometry, "plate": Plate, "symmetry": Symmetry, "stretch
             "friction": Friction, "mesh": MeshSpec, "time": TimeStepping, "relax": Relax,
             "stop": Stop, "health": HealthChecks, "output": Output}
 OPTIONAL = {"plate", "friction"}
-TOP_KEYS = {"name": str, "description": str, "template": str, "datafile": str}
+TOP_KEYS = {"name": str, "description": str, "template": str, "datafile": str, "preset": str}
+
+#: Resolution presets (scene key ``preset``): defaults for [mesh], [time], [relax] that
+#: the scene's own keys override. Chosen from the cost frontier of ``make accuracy``
+#: (README, "Accuracy and cost"): ``draft`` for trying a scene in seconds, ``standard``
+#: (the default) the best accuracy per second, ``paper`` the published protocol
+#: (explicit Euler, dt = 1e-3, edges 0.004 .. 0.06 R).
+PRESETS: dict[str, dict[str, dict[str, Any]]] = {
+    "draft": {"mesh": {"edge": 0.08, "edge_max": 0.12, "spb_edge_max": 0.06},
+              "time": {"integrator": "adaptive", "error_tolerance": 1e-4}},
+    "standard": {"mesh": {"edge": 0.04, "edge_max": 0.06, "spb_edge_max": 0.03},
+                 "time": {"integrator": "adaptive", "error_tolerance": 1e-5}},
+    "paper": {"mesh": {"edge": 0.04, "edge_min": 0.004, "edge_max": 0.06, "spb_edge_max": 0.03},
+              "time": {"integrator": "euler", "dt": 1e-3},
+              "relax": {"check_every": 1, "tolerance": 1e-7}},
+}
 
 
 def _type_ok(value: Any, hint: Any) -> bool:
@@ -309,6 +336,7 @@ def scene_from_dict(data: dict[str, Any], path: Path | str = "<scene>") -> Scene
     """Validate a parsed TOML table into a :class:`Scene`; ``path`` names it in errors."""
     path = Path(path)
     kwargs: dict[str, Any] = {}
+    data = _with_preset(data, path)
     for key, value in data.items():
         if key in SECTIONS:
             kwargs[key] = _build(SECTIONS[key], value, path, key)
@@ -330,6 +358,20 @@ def scene_from_dict(data: dict[str, Any], path: Path | str = "<scene>") -> Scene
     scene = Scene(path=path, **kwargs)
     _check_combinations(scene)
     return scene
+
+
+def _with_preset(data: dict[str, Any], path: Path) -> dict[str, Any]:
+    """``data`` with its preset's defaults filled in under the scene's own keys."""
+    name = data.get("preset", "standard")
+    if name not in PRESETS:
+        raise SceneError(path, "preset", "one of " + ", ".join(f'"{p}"' for p in PRESETS), name)
+    merged = dict(data)
+    merged["preset"] = name
+    for section, values in PRESETS[name].items():
+        own = data.get(section, {})
+        if isinstance(own, dict):
+            merged[section] = {**values, **own}
+    return merged
 
 
 def _check_combinations(s: Scene) -> None:
@@ -382,6 +424,7 @@ def scene_to_toml(scene: Scene) -> str:
     lines = [f"# resolved scene, from {scene.path}", f"name = {_toml(scene.name)}"]
     if scene.description:
         lines.append(f"description = {_toml(scene.description)}")
+    lines.append(f"preset = {_toml(scene.preset)}")
     lines.append(f"template = {_toml(template_name(scene))}")
     if scene.datafile is not None:
         lines.append(f"datafile = {_toml(str(scene.datafile))}")

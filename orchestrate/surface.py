@@ -26,6 +26,8 @@ from orchestrate.paths import command_file
 #: everything else raises). "Hessian not positive definite" is handled per sweep.
 EXPECTED_WARNINGS: tuple[str, ...] = ()
 INDEFINITE = r"WARNING 1825"  # Hessian not positive definite
+OFF_CONSTRAINT = r"WARNING 1792"  # a vertex did not converge to its constraint: the
+#                                   health checks measure how far off it is
 
 RELAX_COMMANDS = {
     "hessian": "hessian",
@@ -102,7 +104,7 @@ class Surface:
         cmd = "quiet on; " + RELAX_COMMANDS[method].format(g_steps=g_steps) + "; quiet off"
         if export:
             cmd += "\n" + self._export_command()
-        out = self._run(cmd, allow=(INDEFINITE,))
+        out = self._run(cmd, allow=(INDEFINITE, OFF_CONSTRAINT))
         return "WARNING 1825" in out, None
 
     def lowest_eigenvalue(self) -> float:
@@ -154,12 +156,16 @@ class Surface:
         """Scale ``z`` of the film and the rings by ``1 + factor``."""
         self.ev.run(f"stretch_film({1.0 + factor:.17g})")
 
-    def remesh_edges(self, edge_min: float, edge_max: float, needle: float) -> tuple[int, int]:
-        """Refine edges longer than ``edge_max``, then delete those shorter than
-        ``edge_min`` or than ``needle`` times the longest edge of their facets; returns
-        (vertices added, vertices removed)."""
-        out = self.ev.run(f"quiet on; remesh_edges({edge_min:.17g}, {edge_max:.17g}, "
-                          f"{needle:.17g}); quiet off")
+    def remesh_edges(self, edge_min: float, edge_max: float, needle: float,
+                     near_edge_max: float | None = None, near_y: float = -1e30
+                     ) -> tuple[int, int]:
+        """Refine edges longer than ``edge_max`` (and longer than ``near_edge_max`` where
+        they come below ``y = near_y``), then delete those shorter than ``edge_min`` or
+        than ``needle`` times the longest edge of their facets; returns (vertices
+        added, vertices removed)."""
+        near = edge_max if near_edge_max is None else near_edge_max
+        out = self._run(f"quiet on; remesh_edges({edge_min:.17g}, {edge_max:.17g}, "
+                        f"{needle:.17g}, {near:.17g}, {near_y:.17g}); quiet off")
         m = re.search(r"@EDGES (-?\d+) (-?\d+)", out)
         if not m:
             raise EvolverError("remesh_edges printed no counts", tail=out,
@@ -169,7 +175,7 @@ class Surface:
     def smooth(self, average: bool = True) -> tuple[int, int]:
         """Equiangulate, then (``average``) vertex-average the free vertices once;
         returns (edges swapped, vertices averaged)."""
-        out = self.ev.run(f"quiet on; smooth_film({int(average)}); quiet off")
+        out = self._run(f"quiet on; smooth_film({int(average)}); quiet off")
         m = re.search(r"@SMOOTH (-?\d+) (-?\d+)", out)
         if not m:
             raise EvolverError("smooth_film printed no counts", tail=out,

@@ -168,7 +168,8 @@ def test_euler_is_first_order_in_dt(tmp_path):
     for dt in ("4e-3", "2e-3", "1e-3"):
         # remeshing off: it would happen at different times for different dt
         scene = variant(tmp_path, f"dt{dt}", stretch={"factor": 0.15}, stop={"after_pinch": 0},
-                        time={"dt": float(dt)}, mesh={"remesh_every": 0})
+                        time={"dt": float(dt), "integrator": "euler"},
+                        mesh={"remesh_every": 0})
         out = tmp_path / f"run{dt}"
         run(scene, out)
         t_p.append(json.loads((out / "summary.json").read_text())["t_pinch"])
@@ -180,7 +181,8 @@ def test_euler_is_first_order_in_dt(tmp_path):
 
 
 def test_kill_and_resume_reproduces_the_uninterrupted_run(tmp_path):
-    scene = variant(tmp_path, "resume", stop={"t_max": 1.2}, output={"checkpoint_every": 100})
+    scene = variant(tmp_path, "resume", stop={"t_max": 1.2}, output={"checkpoint_every": 100},
+                    time={"integrator": "euler", "dt": 2e-3})
     whole = tmp_path / "whole"
     run(scene, whole)
     part = tmp_path / "part"

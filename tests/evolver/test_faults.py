@@ -25,6 +25,8 @@ def scene(tmp_path: Path, name: str, **changes: dict) -> Path:
     from orchestrate.scene import scene_from_dict, scene_to_toml
 
     data = tomllib.loads(QUICK.read_text())
+    # fixed Euler steps: the tests stop runs after a given number of steps
+    data["time"] = {"integrator": "euler", "dt": 2e-3}
     for section, values in changes.items():
         data.setdefault(section, {}).update(values)
     data["name"] = name

@@ -24,7 +24,7 @@ QUICK = ROOT / "runs" / "hemicatenoid_n23_s5_quick.toml"
 def write_sweep(tmp_path: Path, vary: str, mode: str = "product") -> Path:
     p = tmp_path / "study.toml"
     p.write_text(f'base = "{QUICK}"\nmode = "{mode}"\n[vary]\n{vary}\n'
-                 '[set]\n"stop.t_max" = 0.2\n"time.dt" = 4e-3\n')
+                 '[set]\n"stop.t_max" = 0.2\n"time.dt" = 4e-3\n"time.integrator" = "euler"\n')
     return p
 
 

@@ -1,0 +1,217 @@
+"""The accuracy/cost study: how the quantities of interest converge, and at what cost.
+
+Usage: ``python -m analysis.accuracy --sweeps runs/accuracy_euler_dt runs/accuracy_heun_dt
+... --out runs/accuracy`` (``make accuracy`` runs the sweeps of
+``runs/studies/accuracy/`` first). Reads sweep directories (``sweep.json`` and one run
+directory per case) and writes ``accuracy.csv``, ``frontier.png`` and ``report.md``.
+
+Quantities of interest (QoI), all in R/v0 or degrees:
+
+* ``t_pinch``: pinch time;
+* ``theta_star``: the Martini-glass angle (:mod:`analysis.martini`, default window);
+* ``area_m02``: ``area_norm`` at ``t - t_p = -0.2 R/v0`` (linear interpolation);
+* ``max_neck_speed``: the largest ``|d zeta_n/dt|`` before the pinch (v0).
+
+Per knob (one sweep, the other knobs at their defaults) the reference is Richardson's
+extrapolation from the two finest cases with the knob's expected order (``dt``: 1 for
+Euler, 2 for Heun; mesh edge: 2), or, for knobs without one (adaptive tolerance,
+relaxation tolerance), the finest case. Errors are ``|QoI - reference|``; observed
+orders come from successive differences, ``log(|d1/d2|)/log(r)``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from analysis import martini
+from analysis.load import load_run
+
+log = logging.getLogger(__name__)
+
+QOIS = ("t_pinch", "theta_star", "area_m02", "max_neck_speed")
+QOI_LABEL = {"t_pinch": r"$t_p$ ($R/v_0$)", "theta_star": r"$\theta^*$ (deg)",
+             "area_m02": r"$A/\pi R^2$ at $t-t_p=-0.2$", "max_neck_speed": r"max $|\dot\zeta_n|$ ($v_0$)"}
+
+
+@dataclass(frozen=True)
+class Knob:
+    """What a sweep varies: the column, its expected order (None: use the finest case)."""
+
+    column: str
+    order: float | None
+    label: str
+
+
+#: Known sweeps by the key they vary and the integrator they use.
+def knob_of(varied: dict, settings: dict) -> Knob:
+    keys = set(varied)
+    integrator = settings.get("time.integrator", "")
+    if "time.dt" in keys:
+        return Knob("time.dt", 1.0 if integrator == "euler" else 2.0, f"dt ({integrator})")
+    if "mesh.edge" in keys:
+        return Knob("mesh.edge", 2.0, "mesh edge")
+    if "time.error_tolerance" in keys:
+        return Knob("time.error_tolerance", None, "adaptive tolerance")
+    if "relax.tolerance" in keys:
+        return Knob("relax.tolerance", None, "relaxation tolerance")
+    key = sorted(keys)[0]
+    return Knob(key, None, key)
+
+
+def qois(run_dir: Path) -> dict:
+    """The quantities of interest and costs of one run directory."""
+    run = load_run(run_dir)
+    s = run.summary
+    out = {"t_pinch": s.get("t_pinch") or math.nan, "cpu_s": s.get("cpu_s", math.nan),
+           "wall_s": s.get("wall_s", math.nan), "steps": s.get("steps", 0),
+           "status": s.get("status", "")}
+    ts = run.timeseries
+    pre = ts[ts.phase == "collapse"]
+    out["max_neck_speed"] = float(np.nanmax(np.abs(pre.neck_speed))) if len(pre) else math.nan
+    if run.pinched and len(pre) > 1:
+        out["area_m02"] = float(np.interp(-0.2, pre.tau.to_numpy(), pre.area_norm.to_numpy()))
+    else:
+        out["area_m02"] = math.nan
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", martini.MartiniWarning)
+        try:
+            res = martini.martini_angle(run.spb)
+            out["theta_star"] = res.theta_star_deg
+        except ValueError as exc:
+            log.warning("%s: no Martini angle: %s", run_dir, exc)
+            out["theta_star"] = math.nan
+    return out
+
+
+def load_sweep(sweep_dir: Path) -> tuple[Knob, pd.DataFrame]:
+    """One row per case: the knob value, QoIs and costs."""
+    meta = json.loads((sweep_dir / "sweep.json").read_text())
+    cases = meta["cases"]
+    varied = meta.get("vary", {}) or {k: None for k in next(iter(cases.values()))}
+    knob = knob_of(varied, meta.get("set", {}))
+    rows = []
+    for case, values in cases.items():
+        d = sweep_dir / case
+        if not (d / "summary.json").exists():
+            log.warning("%s: no summary.json, skipped", d)
+            continue
+        row = {"sweep": sweep_dir.name, "knob": knob.label, "case": case,
+               "value": float(values[knob.column])}
+        row.update(qois(d))
+        rows.append(row)
+    df = pd.DataFrame(rows).sort_values("value", ascending=False).reset_index(drop=True)
+    return knob, df
+
+
+def richardson(fine: float, coarse: float, ratio: float, order: float) -> float:
+    """Extrapolate ``f(h) = f0 + C h^p`` from ``f(h)`` (fine) and ``f(ratio h)``."""
+    return fine + (fine - coarse) / (ratio ** order - 1.0)
+
+
+def with_errors(knob: Knob, df: pd.DataFrame) -> tuple[pd.DataFrame, dict]:
+    """Add ``err_<qoi>`` columns and return the references used."""
+    refs = {}
+    df = df.copy()
+    for q in QOIS:
+        vals = df[q].to_numpy(float)
+        ok = np.isfinite(vals)
+        if ok.sum() == 0:
+            refs[q] = math.nan
+        elif knob.order is not None and ok.sum() >= 2:
+            fine, coarse = vals[ok][-1], vals[ok][-2]
+            ratio = df.value[ok].iloc[-2] / df.value[ok].iloc[-1]
+            refs[q] = richardson(fine, coarse, ratio, knob.order)
+        else:
+            refs[q] = float(vals[ok][-1])
+        df[f"err_{q}"] = np.abs(vals - refs[q])
+    return df, refs
+
+
+def observed_orders(df: pd.DataFrame, q: str) -> list[float]:
+    """``log(|f1 - f2| / |f2 - f3|) / log(h1/h2)`` along the sweep (coarse to fine)."""
+    v, h = df[q].to_numpy(float), df.value.to_numpy(float)
+    out = []
+    for i in range(len(v) - 2):
+        d1, d2 = abs(v[i] - v[i + 1]), abs(v[i + 1] - v[i + 2])
+        if d1 > 0 and d2 > 0 and h[i] != h[i + 1]:
+            out.append(math.log(d1 / d2) / math.log(h[i] / h[i + 1]))
+        else:
+            out.append(math.nan)
+    return out
+
+
+def study(sweep_dirs: list[Path], out: Path) -> pd.DataFrame:
+    out.mkdir(parents=True, exist_ok=True)
+    frames, lines = [], ["# Accuracy and cost", "",
+                         "Generated by `python -m analysis.accuracy` from the sweeps "
+                         + ", ".join(f"`{d.name}`" for d in sweep_dirs) + ".", ""]
+    for d in sweep_dirs:
+        knob, df = load_sweep(d)
+        df, refs = with_errors(knob, df)
+        frames.append(df)
+        how = f"Richardson, order {knob.order:g}" if knob.order else "finest case"
+        lines += [f"## {knob.label} (`{d.name}`)", "",
+                  "reference (" + how + "): " + ", ".join(f"{q} = {refs[q]:.6g}" for q in QOIS), ""]
+        lines.append("| value | steps | CPU s | " + " | ".join(f"{q} (error)" for q in QOIS) + " |")
+        lines.append("|---|---|---|" + "---|" * len(QOIS))
+        for _, r in df.iterrows():
+            cells = [f"{r[q]:.6g} ({r[f'err_{q}']:.2g})" for q in QOIS]
+            lines.append(f"| {r.value:g} | {r.steps} | {r.cpu_s:.1f} | " + " | ".join(cells) + " |")
+        lines.append("")
+        orders = {q: observed_orders(df, q) for q in QOIS}
+        lines.append("observed orders (coarse to fine): " + "; ".join(
+            f"{q}: " + ", ".join(f"{o:.2f}" for o in orders[q]) for q in QOIS))
+        lines.append("")
+    table = pd.concat(frames, ignore_index=True)
+    table.to_csv(out / "accuracy.csv", index=False)
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    frontier_plot(table, out / "frontier.png")
+    return table
+
+
+def frontier_plot(table: pd.DataFrame, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
+    for ax, q in zip(axes.ravel(), QOIS):
+        for knob, df in table.groupby("knob", sort=False):
+            e = df[f"err_{q}"].to_numpy(float)
+            ok = np.isfinite(e) & (e > 0)
+            if ok.any():
+                ax.loglog(df.cpu_s[ok], e[ok], "o-", label=knob)
+        ax.set_xlabel("CPU seconds (Evolver + Python)")
+        ax.set_ylabel(f"error in {QOI_LABEL[q]}")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle("What accuracy costs: n = 2/3, stretch 5% (each knob around the default)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    fig.savefig(path.with_suffix(".pdf"))
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m analysis.accuracy", description=__doc__.split("\n")[0])
+    p.add_argument("--sweeps", type=Path, nargs="+", required=True)
+    p.add_argument("--out", type=Path, required=True)
+    args = p.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    study(args.sweeps, args.out)
+    print(f"wrote {args.out / 'accuracy.csv'}, {args.out / 'frontier.png'}, {args.out / 'report.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

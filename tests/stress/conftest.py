@@ -1,0 +1,18 @@
+"""The stress suite's table: one row per case, printed at the end of `make stress`."""
+
+from __future__ import annotations
+
+from stress_table import RESULTS
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    if not RESULTS:
+        return
+    tr = terminalreporter
+    tr.section("stress suite")
+    head = f"{'case':<24} {'expected':<46} {'outcome':<40} {'steps':>6} {'wall s':>7}  worst health"
+    tr.write_line(head)
+    tr.write_line("-" * len(head))
+    for r in RESULTS:
+        tr.write_line(f"{r['case']:<24} {r['expected'][:46]:<46} {r['outcome'][:40]:<40} "
+                      f"{r['steps']:>6} {r['wall_s']:>7.1f}  {r['health']}")

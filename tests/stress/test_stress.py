@@ -1,0 +1,291 @@
+"""Hard cases: each finishes with physically valid results or stops with a clear
+diagnosis and its outputs intact -- never NaN, a tangled mesh, or quietly wrong numbers.
+
+`make stress` runs them all (marker `stress`) and prints a table; the cases marked
+`fast` also run in the default suite. Scenes are variants of the draft-resolution
+default scene (runs/hemicatenoid_n23_s5_quick.toml). Each case states its expected
+outcome up front (EXPECTED) and checks it.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.spatial import cKDTree
+
+from analysis.snapshot import read as read_snapshot
+from orchestrate.catenoid import catenoid
+from orchestrate.scene import scene_from_dict, scene_to_toml
+
+from stress_table import RESULTS
+
+ROOT = Path(__file__).resolve().parents[2]
+QUICK = ROOT / "runs" / "hemicatenoid_n23_s5_quick.toml"
+
+EXPECTED = {
+    "pre_pinch_saturation": "pinch; the neck speed reaches -v0 (Psi -> 0)",
+    "n_1_2": "slow creep, then pinch; speed saturates at -v0",
+    "n_4_3": "pinch (stiff near Psi = pi/2; remedies allowed)",
+    "stretch_1pct": "no pinch: settles back to Psi = pi/2 and stops",
+    "near_threshold": "collapse time grows as eps^(1/2-1/n) = eps^-1/2 (n=1)",
+    "stretch_15pct": "violent collapse, pinch, no damage",
+    "plate_zero": "pinch with a plate of zero thickness",
+    "plate_thick": "pinch with a plate of 0.05 R",
+    "coarse_mesh": "pinch on a very coarse mesh (edge 0.15 R)",
+    "fine_mesh": "finishes on a fine mesh (edge 0.025 R)",
+    "dt_10x": "Euler at 10x the published dt: pinch, or a named health stop",
+    "post_pinch_flat": "after the pinch the film relaxes to the flat half disc",
+    "full_domain": "no symmetry used: the film stays symmetric to rounding",
+    "static_near_critical": "static d just below d_c: converges, lowest eigenvalue > 0, small",
+}
+
+
+def scene(tmp_path: Path, name: str, changes: dict, base: Path = QUICK) -> Path:
+    data = tomllib.loads(base.read_text())
+    for section, values in changes.items():
+        if values is None:
+            data.pop(section, None)  # remove a declared effect
+        elif isinstance(values, dict):
+            data.setdefault(section, {}).update(values)
+        else:
+            data[section] = values
+    data["name"] = name
+    p = tmp_path / f"{name}.toml"
+    p.write_text(scene_to_toml(scene_from_dict(data, p)))
+    return p
+
+
+def run(tmp_path: Path, name: str, changes: dict, base: Path = QUICK) -> tuple[dict, pd.DataFrame, Path]:
+    path = scene(tmp_path, name, changes, base)
+    out = tmp_path / name
+    proc = subprocess.run([sys.executable, "-m", "orchestrate", "run", str(path), "--out",
+                           str(out), "--quiet"], cwd=ROOT, capture_output=True, text=True,
+                          timeout=3600)
+    summary = json.loads((out / "summary.json").read_text())
+    ts = pd.read_csv(out / "timeseries.csv") if (out / "timeseries.csv").exists() else pd.DataFrame()
+    assert proc.returncode in (0, 1), proc.stderr
+    return summary, ts, out
+
+
+def record(case: str, summary: dict, ts: pd.DataFrame, outcome: str | None = None) -> None:
+    health = "-"
+    if len(ts) and "min_angle_deg" in ts:
+        health = (f"min angle {ts.min_angle_deg.min():.2g} deg, folds {int(ts.inverted_facets.max())}, "
+                  f"plate gap {ts.plate_gap.min():.1e}, remedies {int(ts.remedies.sum())}")
+    RESULTS.append({"case": case, "expected": EXPECTED[case],
+                    "outcome": outcome or summary.get("status", "?"),
+                    "steps": summary.get("steps", 0), "wall_s": summary.get("wall_s", 0.0),
+                    "health": health})
+
+
+def assert_valid(ts: pd.DataFrame) -> None:
+    """No NaN, no area growth within a step, no vertex through the plate (beyond contact)."""
+    assert np.isfinite(ts[["area_norm", "cos_psi_min", "cos_psi_max"]]).all().all()
+    assert (ts.area_change.dropna() < 1e-9).all()
+    assert ts.plate_gap.min() > -1e-3
+    assert (ts.health == "ok").all()
+
+
+def pinched_ok(summary: dict) -> bool:
+    return summary["status"] == "ok" and summary["pinched"]
+
+
+@pytest.mark.stress
+def test_pre_pinch_saturation(tmp_path):
+    summary, ts, _ = run(tmp_path, "pre_pinch_saturation", {})
+    last = ts[ts.phase == "collapse"].tail(3)
+    record("pre_pinch_saturation", summary, ts,
+           f"{summary['status']}, last neck speeds {last.neck_speed.round(4).tolist()}")
+    assert pinched_ok(summary)
+    assert_valid(ts)
+    assert last.neck_speed.between(-1.0001, -0.97).all()
+
+
+@pytest.mark.stress
+def test_n_one_half(tmp_path):
+    summary, ts, _ = run(tmp_path, "n_1_2", {"friction": {"exponent": "1/2"}})
+    record("n_1_2", summary, ts, f"{summary['status']}, t_p = {summary['t_pinch']:.2f}")
+    assert pinched_ok(summary)
+    assert_valid(ts)
+    assert summary["t_pinch"] > 10  # the creep is slow: v ~ cos^2
+    assert ts[ts.phase == "collapse"].neck_speed.iloc[-1] < -0.97
+
+
+@pytest.mark.stress
+def test_n_four_thirds(tmp_path):
+    summary, ts, _ = run(tmp_path, "n_4_3", {"friction": {"exponent": "4/3"}})
+    record("n_4_3", summary, ts, f"{summary['status']}, t_p = {summary['t_pinch']:.2f}")
+    assert pinched_ok(summary)
+    assert_valid(ts)
+
+
+@pytest.mark.stress
+@pytest.mark.fast
+def test_stretch_one_percent_settles(tmp_path):
+    # d = 0.6565 R < d_c: with n = 1 (v ~ cos Psi) the approach to Psi = pi/2 is
+    # exponential, so the run reaches the settled state (all |cos Psi| < 1e-4).
+    summary, ts, _ = run(tmp_path, "stretch_1pct", {"stretch": {"factor": 0.01},
+                                                    "friction": {"exponent": "1"},
+                                                    "stop": {"t_max": 60.0}})
+    record("stretch_1pct", summary, ts)
+    assert summary["status"] == "settled" and not summary["pinched"]
+    assert_valid(ts)
+    # it settled on the stable branch, well above the pinch
+    assert ts.neck_radius.iloc[-1] > 0.55
+
+
+def _discrete_threshold(tmp_path: Path) -> float:
+    """d_c of the draft hemicatenoid (free SPB) by bisection on the Hessian."""
+    from orchestrate.critical import critical_separation
+
+    data = tomllib.loads(QUICK.read_text())
+    base = {k: v for k, v in data.items() if k in ("preset", "geometry", "plate", "symmetry",
+                                                    "mesh")}
+    return critical_separation(None, lo=0.64, hi=0.68, tol=2e-5, base=base,
+                               workdir=tmp_path)["d_critical"]
+
+
+@pytest.mark.stress
+def test_near_threshold_collapse_time_scaling(tmp_path):
+    d_c = _discrete_threshold(tmp_path)
+    eps = np.array([0.004, 0.008, 0.016])
+    times = []
+    for e in eps:
+        factor = d_c * (1 + e) / 0.65 - 1
+        summary, ts, _ = run(tmp_path, f"eps{e}", {"stretch": {"factor": float(factor)},
+                                                   "friction": {"exponent": "1"},
+                                                   "stop": {"after_pinch": 0, "t_max": 200}})
+        assert pinched_ok(summary), summary["status"]
+        times.append(summary["t_pinch"])
+    slope = float(np.polyfit(np.log(eps), np.log(times), 1)[0])
+    RESULTS.append({"case": "near_threshold", "expected": EXPECTED["near_threshold"],
+                    "outcome": f"d_c(mesh) = {d_c:.5f}, t_p = {np.round(times, 2).tolist()}, "
+                               f"slope {slope:.2f}",
+                    "steps": 0, "wall_s": 0.0, "health": "-"})
+    # saddle-node bottleneck: t ~ eps^(1/2 - 1/n) = eps^(-1/2) for n = 1; the finite
+    # start (time to reach the bottleneck) flattens the measured slope at these eps.
+    assert -0.75 < slope < -0.3, (times, slope)
+
+
+@pytest.mark.stress
+def test_stretch_fifteen_percent(tmp_path):
+    summary, ts, _ = run(tmp_path, "stretch_15pct", {"stretch": {"factor": 0.15}})
+    record("stretch_15pct", summary, ts, f"{summary['status']}, t_p = {summary['t_pinch']:.2f}")
+    assert pinched_ok(summary)
+    assert_valid(ts)
+
+
+@pytest.mark.stress
+@pytest.mark.parametrize("case,thickness", [("plate_zero", 0.0), ("plate_thick", 0.05)])
+def test_plate_thickness(tmp_path, case, thickness):
+    summary, ts, _ = run(tmp_path, case, {"plate": {"thickness": thickness}})
+    record(case, summary, ts, f"{summary['status']}, t_p = {summary['t_pinch']:.2f}")
+    assert pinched_ok(summary)
+    assert_valid(ts)
+
+
+@pytest.mark.stress
+def test_coarse_mesh(tmp_path):
+    summary, ts, _ = run(tmp_path, "coarse_mesh", {"mesh": {"edge": 0.15, "edge_max": 0.22,
+                                                            "spb_edge_max": 0.15}})
+    record("coarse_mesh", summary, ts, f"{summary['status']}, t_p = {summary['t_pinch']}")
+    assert pinched_ok(summary)
+    assert_valid(ts)
+
+
+@pytest.mark.stress
+def test_fine_mesh(tmp_path):
+    summary, ts, _ = run(tmp_path, "fine_mesh", {"mesh": {"edge": 0.025, "edge_max": 0.04,
+                                                          "spb_edge_max": 0.02},
+                                                 "stretch": {"factor": 0.15}})
+    record("fine_mesh", summary, ts, f"{summary['status']}, {int(ts.vertices.max())} vertices")
+    assert pinched_ok(summary)
+    assert_valid(ts)
+
+
+@pytest.mark.stress
+@pytest.mark.fast
+def test_ten_times_the_published_dt(tmp_path):
+    summary, ts, _ = run(tmp_path, "dt_10x", {"time": {"integrator": "euler", "dt": 1e-2},
+                                              "stop": {"after_pinch": 0.1}})
+    record("dt_10x", summary, ts)
+    # either it finished with valid results, or it stopped naming a health check
+    if summary["status"] == "ok":
+        assert_valid(ts)
+    else:
+        assert summary["status"].startswith("health check "), summary["status"]
+    assert np.isfinite(ts[["area_norm", "cos_psi_max"]]).all().all()
+
+
+@pytest.mark.stress
+def test_post_pinch_relaxes_to_flat_half_disc(tmp_path):
+    summary, ts, out = run(tmp_path, "post_pinch_flat", {"stop": {"after_pinch": 3.0,
+                                                                  "settled_cos_psi": 1e-3}})
+    end = ts.iloc[-1]
+    # two flat half discs on y >= t/2: area (pi - 2t)/pi for R = 1, to first order in t
+    t = 0.008
+    flat = (math.pi - 2 * t) / math.pi
+    record("post_pinch_flat", summary, ts,
+           f"{summary['status']}, area {end.area_norm:.4f} (flat {flat:.4f}), "
+           f"theta {end.theta_ring_deg:.1f} deg")
+    assert summary["status"] == "ok" and summary["pinched"]
+    assert_valid(ts)
+    assert abs(end.area_norm - flat) < 0.01
+    assert end.theta_ring_deg > 85
+
+
+@pytest.mark.stress
+@pytest.mark.fast
+def test_full_domain_stays_symmetric(tmp_path):
+    # remeshing decides refinements and swaps in storage order, which does not respect
+    # the mirror symmetry of the mesh (the film's symmetry it keeps to mesh error only);
+    # without it the whole film must stay symmetric to rounding
+    summary, ts, out = run(tmp_path, "full_domain", {"symmetry": {"mirrors": []},
+                                                     "mesh": {"remesh_every": 0},
+                                                     "stop": {"t_max": 1.5}})
+    worst = 0.0
+    for f in sorted((out / "snapshots").glob("*.dmp")):
+        p = read_snapshot(f).points
+        tree = cKDTree(p)
+        for m in (np.array([-1.0, 1.0, 1.0]), np.array([1.0, 1.0, -1.0])):
+            worst = max(worst, float(tree.query(p * m)[0].max()))
+    record("full_domain", summary, ts, f"{summary['status']}, asymmetry {worst:.1e} R")
+    assert summary["status"].startswith("stopped at t_max")
+    # dumps carry 15 significant digits: rounding is ~1e-15 R; allow 1e-10
+    assert worst < 1e-10
+
+
+@pytest.mark.stress
+@pytest.mark.fast
+def test_static_just_below_critical(tmp_path):
+    from orchestrate.static import relax_static
+
+    d = 0.662  # the fold of this mesh (edge 0.025) is at 0.66265: eps = -1e-3
+    path = scene(tmp_path, "static_near_critical",
+                 {"geometry": {"half_separation": d}, "symmetry": {"mirrors": ["x", "y", "z"]},
+                  "mesh": {"edge": 0.025}, "relax": {"method": "hessian_seek", "tolerance": 1e-9,
+                                                     "max_iterations": 60},
+                  "plate": None, "friction": None, "stretch": {"factor": 0.0}},
+                 base=ROOT / "runs" / "catenoid_static.toml")
+    from orchestrate.render import render_scene
+    from orchestrate.scene import load_scene
+
+    sc = load_scene(path)
+    fe = tmp_path / "near.fe"
+    fe.write_text(render_scene(sc))
+    r = relax_static(sc, fe, None)
+    RESULTS.append({"case": "static_near_critical", "expected": EXPECTED["static_near_critical"],
+                    "outcome": f"{r['status']}, lowest eigenvalue {r['lowest_eigenvalue']:.3g}, "
+                               f"{r['relax_iterations']} sweeps",
+                    "steps": r["relax_iterations"], "wall_s": r["wall_s"], "health": "-"})
+    assert r["status"] == "ok"
+    assert 0 < r["lowest_eigenvalue"] < 0.5  # about 1.3 at d = 0.65: near zero here
+    assert abs(r["area_norm"] - catenoid(d).area_norm) < 1e-3
