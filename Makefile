@@ -21,8 +21,8 @@ PAPER := hemicatenoid_n23_s5 hemicatenoid_n12_s5 hemicatenoid_n1_s5 hemicatenoid
 FIG8 := hemicatenoid_n1_s5 hemicatenoid_n23_s5 hemicatenoid_n12_s5
 
 .PHONY: help setup venv evolver demo test test-fast physics stress check render run \
-        figures figures-quick fig6 fig7 fig8 table1 movie critical bench-relax accuracy \
-        bench sweep clean clobber
+        figures figures-quick fig6 fig7 fig8 table1 movie critical bench-relax bench-cost \
+        bench-naive accuracy bench sweep clean clobber
 
 help: ## list the targets
 	@grep -hE '^[a-zA-Z0-9_.-]+:.*## ' $(MAKEFILE_LIST) | \
@@ -121,6 +121,23 @@ runs/critical/summary.json: $(CODE) | setup
 bench-relax: runs/bench/relax.csv ## relaxation strategies: CPU seconds against vertex count
 runs/bench/relax.csv: $(CODE) | setup
 	$(PY) -m orchestrate.bench_relax --out $(@D)
+
+bench-cost: runs/bench/cost.csv ## CPU per step against vertex count, share of time outside Evolver
+runs/bench/cost.csv: $(CODE) | setup
+	$(PY) -m orchestrate.bench_cost --out $(@D)
+
+bench-naive: runs/bench/naive_vs_standard.json ## standard preset against a naive gradient-step loop (~1 h)
+runs/bench/naive_vs_standard.json: $(CODE) | setup
+	$(PY) -m orchestrate.bench_naive --out $(@D)
+
+bench: bench-relax bench-cost bench-naive ## every benchmark
+
+STUDIES := euler_dt heun_dt adaptive relax mesh
+accuracy: runs/accuracy/report.md ## what accuracy costs: sweeps of dt, integrator, tolerances, mesh (~1 h)
+runs/accuracy_%/sweep.csv: runs/studies/accuracy/%.toml $(CODE) | setup
+	$(PY) -m orchestrate sweep $< --out $(@D)
+runs/accuracy/report.md: $(foreach s,$(STUDIES),runs/accuracy_$(s)/sweep.csv) $(ANALYSIS)
+	$(PY) -m analysis.accuracy --sweeps $(foreach s,$(STUDIES),runs/accuracy_$(s)) --out $(@D)
 
 # -- housekeeping ---------------------------------------------------------------------
 clean: ## remove run outputs (runs/*/), keep the scenes

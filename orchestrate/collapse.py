@@ -23,7 +23,8 @@ import numpy as np
 from orchestrate import measure
 from orchestrate.driver import EvolverError
 from orchestrate.dynamics import FilmDynamics, LoopState, Session
-from orchestrate.health import REMEDY, check, check_step
+from orchestrate.health import REMEDY, Health, check, check_step
+from orchestrate.spb import SpbError
 from orchestrate.integrators import StepResult, make_integrator
 from orchestrate.pinch import cut_at_neck, zip_ribbon
 from orchestrate.progress import Progress
@@ -317,13 +318,22 @@ class Collapse:
         while True:
             before = f.mesh
             area_before = self.area_prev
-            result, predicted = self._substeps(dt, substeps)
-            area_change = f.mesh.area() * self.scale - area_before
-            full = (self.state.step + 1) % sc.health.every == 0 or substeps > 1
-            health = check(f.mesh, f.chains, f._cos_all(), sc.health,
-                           sc.plate.thickness / 2 if sc.plate else None, full=full)
-            check_step(health, area_change, predicted, f.relax_stats.residual,
-                       sc.relax.tolerance, sc.health)
+            try:
+                result, predicted = self._substeps(dt, substeps)
+                area_change = f.mesh.area() * self.scale - area_before
+                full = (self.state.step + 1) % sc.health.every == 0 or substeps > 1
+                health = check(f.mesh, f.chains, f._cos_all(), sc.health,
+                               sc.plate.thickness / 2 if sc.plate else None, full=full)
+                check_step(health, area_change, predicted, f.relax_stats.residual,
+                           sc.relax.tolerance, sc.health)
+            except (ValueError, FloatingPointError, SpbError) as exc:
+                # the film went bad in a way that broke the geometry code itself
+                # (non-finite coordinates, a branching SPB): a failed step like any other
+                result = StepResult(dt, dt, math.nan, 0, 0)
+                area_change = predicted = math.nan
+                health = Health()
+                health.fail("non_finite", f"the step broke the film: {type(exc).__name__}: "
+                                          f"{str(exc).splitlines()[0] if str(exc) else ''}")
             if not health.failed or remedies >= sc.health.max_remedies:
                 return result, health, remedies, area_change, predicted
             remedies += 1
@@ -346,7 +356,11 @@ class Collapse:
                 if not health.failed:
                     return result, health, remedies, area_change, predicted
                 continue
-            f.restore(before)
+            try:
+                f.restore(before)
+            except Exception as exc:  # the undo itself failed: nothing more to try
+                health.fail(health.failed[0], f"undoing the step failed: {exc}")
+                return result, health, remedies, area_change, predicted
             if remedy == "remesh":
                 f.remesh(near_spb=self.state.phase == "collapse")
                 self.area_prev = f.mesh.area() * self.scale

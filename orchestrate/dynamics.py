@@ -89,6 +89,8 @@ class FilmDynamics:
         """Export the mesh (or take ``mesh``, just exported) and recompute SPB chains
         and contact angles."""
         self.mesh = mesh if mesh is not None else self.surface.export()
+        if not np.isfinite(self.mesh.points).all():
+            raise ValueError("the film has non-finite vertex coordinates")
         self.chains = spb_chains(self.mesh)
         self.contacts = contact_angles(self.mesh, self.chains)
 

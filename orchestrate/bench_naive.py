@@ -1,0 +1,106 @@
+"""Benchmark: the project's standard preset against a naive friction-law loop.
+
+Usage: ``python -m orchestrate.bench_naive [--out runs/bench] [--reference RUN_DIR]``
+(``make bench-naive``; the naive run takes about an hour). Both runs use the default
+scene (n = 2/3, stretch 5%) at the standard mesh, on this machine, one after the other:
+
+* ``standard``: the ``standard`` preset (adaptive Heun-Euler, Newton relaxation);
+* ``naive``: explicit Euler at the published ``dt = 1e-3`` relaxing by plain gradient
+  steps only (``g``, 10 per sweep), checked every step to the same tolerance as the
+  standard preset, at most ``--naive-sweeps`` sweeps per step.
+
+Errors in ``t_pinch`` and ``theta*`` are against ``--reference`` (default: the finest case
+of ``runs/accuracy_adaptive``, the same mesh with the time error made negligible), or a
+run made here with tolerance 1e-7 if there is none. Writes ``naive_vs_standard.json``:
+``cpu_s_standard``, ``cpu_s_naive``, ``ratio``, the errors, and whether the naive loop
+reached the standard's error at all (if not, the ratio is a lower bound: it spent that
+CPU time for a larger error).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+from orchestrate.paths import ROOT, RUNS
+from orchestrate.rundir import write_json
+from orchestrate.scene import scene_from_dict, scene_to_toml
+
+log = logging.getLogger(__name__)
+BASE = RUNS / "hemicatenoid_n23_s5.toml"
+
+
+def _run(name: str, changes: dict, out: Path) -> Path:
+    data = tomllib.loads(BASE.read_text())
+    for section, values in changes.items():
+        data.setdefault(section, {}).update(values)
+    data["name"] = name
+    path = out / f"{name}.toml"
+    path.write_text(scene_to_toml(scene_from_dict(data, path)))
+    run_dir = out / name
+    done = run_dir / "summary.json"
+    if done.exists() and json.loads(done.read_text())["status"] == "ok":
+        log.info("%s: already done", name)
+        return run_dir
+    subprocess.run([sys.executable, "-m", "orchestrate", "run", str(path), "--out", str(run_dir),
+                    "--quiet", "--force"], cwd=ROOT, check=False)
+    return run_dir
+
+
+def _qois(run_dir: Path) -> dict:
+    from analysis.accuracy import qois
+
+    return qois(run_dir)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m orchestrate.bench_naive",
+                                description=__doc__.split("\n")[0])
+    p.add_argument("--out", type=Path, default=RUNS / "bench")
+    p.add_argument("--reference", type=Path)
+    p.add_argument("--naive-sweeps", type=int, default=100)
+    args = p.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    work = args.out / "naive_vs_standard"
+    work.mkdir(parents=True, exist_ok=True)
+    ref_dir = args.reference
+    if ref_dir is None:
+        finest = RUNS / "accuracy_adaptive" / "error_tolerance=1e-06"
+        ref_dir = finest if (finest / "summary.json").exists() else \
+            _run("reference", {"time": {"integrator": "adaptive", "error_tolerance": 1e-7}}, work)
+    standard = _run("standard", {}, work)
+    tol = scene_from_dict(tomllib.loads(BASE.read_text()), BASE).relax.tolerance
+    naive = _run("naive", {"time": {"integrator": "euler", "dt": 1e-3},
+                           "relax": {"method": "g", "g_steps": 10, "check_every": 1,
+                                     "tolerance": tol, "max_iterations": args.naive_sweeps}},
+                 work)
+    ref, std, nav = _qois(ref_dir), _qois(standard), _qois(naive)
+    err = {name: {q: abs(r[q] - ref[q]) for q in ("t_pinch", "theta_star")}
+           for name, r in (("standard", std), ("naive", nav))}
+    reached = all(err["naive"][q] <= err["standard"][q] for q in err["naive"])
+    result = {
+        "cpu_s_standard": std["cpu_s"], "cpu_s_naive": nav["cpu_s"],
+        "ratio": nav["cpu_s"] / std["cpu_s"],
+        "naive_reached_standard_error": reached,
+        "ratio_is": "at equal error" if reached else
+                    "a lower bound: the naive loop spent this for a larger error",
+        "errors": err, "reference": str(ref_dir), "reference_values": {
+            q: ref[q] for q in ("t_pinch", "theta_star")},
+        "standard": {k: std[k] for k in ("t_pinch", "theta_star", "steps", "status")},
+        "naive": {k: nav[k] for k in ("t_pinch", "theta_star", "steps", "status")},
+        "naive_settings": {"integrator": "euler", "dt": 1e-3, "relax": "g x10 per sweep",
+                           "tolerance": tol, "max_sweeps_per_step": args.naive_sweeps},
+    }
+    write_json(args.out / "naive_vs_standard.json", result)
+    print(f"naive / standard CPU = {result['ratio']:.1f} ({result['ratio_is']}); "
+          f"wrote {args.out / 'naive_vs_standard.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
