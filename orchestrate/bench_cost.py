@@ -2,8 +2,8 @@
 
 Usage: ``python -m orchestrate.bench_cost [--out runs/bench] [--edges 0.08 0.056 0.04 0.028]
 [--steps 400]`` (``make bench-cost``; about five minutes). The default scene
-(n = 2/3, stretch 5%) runs ``--steps`` Euler steps at each initial edge length
-(``edge_max = 1.5 edge``); each run reports its Evolver CPU seconds, its Python CPU
+(n = 2/3, stretch 5%) runs ``--steps`` Euler steps (dt = 1e-3) at each initial edge
+length (``edge_max = 1.5 edge``, ``spb_edge_max = 0.75 edge``); each run reports its Evolver CPU seconds, its Python CPU
 seconds and the wall seconds spent waiting for Evolver. Writes ``cost.csv``,
 ``cost.json`` (the log-log slope of CPU per step against vertices, and the share of
 wall time spent outside Evolver: Python, pipe, parsing) and ``cost.png``.
@@ -17,27 +17,26 @@ import logging
 import subprocess
 import sys
 import tempfile
-import tomllib
 from pathlib import Path
 
 import numpy as np
 
 from orchestrate.paths import ROOT, RUNS
 from orchestrate.rundir import write_atomic, write_json
-from orchestrate.scene import scene_from_dict, scene_to_toml
+from orchestrate.scene import scene_variant
 
 log = logging.getLogger(__name__)
 BASE = RUNS / "hemicatenoid_n23_s5.toml"
 
 
 def run_level(edge: float, steps: int, workdir: Path, base: Path = BASE) -> dict:
-    data = tomllib.loads(base.read_text())
-    data["name"] = f"cost_edge{edge}"
-    data.setdefault("mesh", {}).update(edge=edge, edge_max=1.5 * edge)
-    dt = data.get("time", {}).get("dt", 1e-3)
-    data.setdefault("stop", {})["t_max"] = steps * dt
-    path = workdir / f"cost_{edge}.toml"
-    path.write_text(scene_to_toml(scene_from_dict(data, path)))
+    # fixed Euler steps, so that every level takes the same number of steps
+    dt = 1e-3
+    path = scene_variant(base, {"mesh": {"edge": edge, "edge_max": 1.5 * edge,
+                                         "spb_edge_max": 0.75 * edge},
+                                "time": {"integrator": "euler", "dt": dt},
+                                "stop": {"t_max": steps * dt}},
+                         f"cost_edge{edge}", workdir / f"cost_{edge}.toml")
     out = workdir / f"cost_{edge}"
     subprocess.run([sys.executable, "-m", "orchestrate", "run", str(path), "--out", str(out),
                     "--quiet", "--force"], check=True, cwd=ROOT)

@@ -24,24 +24,18 @@ import json
 import logging
 import subprocess
 import sys
-import tomllib
 from pathlib import Path
 
 from orchestrate.paths import ROOT, RUNS
 from orchestrate.rundir import write_json
-from orchestrate.scene import scene_from_dict, scene_to_toml
+from orchestrate.scene import load_scene, scene_variant
 
 log = logging.getLogger(__name__)
 BASE = RUNS / "hemicatenoid_n23_s5.toml"
 
 
 def _run(name: str, changes: dict, out: Path) -> Path:
-    data = tomllib.loads(BASE.read_text())
-    for section, values in changes.items():
-        data.setdefault(section, {}).update(values)
-    data["name"] = name
-    path = out / f"{name}.toml"
-    path.write_text(scene_to_toml(scene_from_dict(data, path)))
+    path = scene_variant(BASE, changes, name, out / f"{name}.toml")
     run_dir = out / name
     done = run_dir / "summary.json"
     if done.exists() and json.loads(done.read_text())["status"] == "ok":
@@ -74,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
         ref_dir = finest if (finest / "summary.json").exists() else \
             _run("reference", {"time": {"integrator": "adaptive", "error_tolerance": 1e-7}}, work)
     standard = _run("standard", {}, work)
-    tol = scene_from_dict(tomllib.loads(BASE.read_text()), BASE).relax.tolerance
+    tol = load_scene(BASE).relax.tolerance
     naive = _run("naive", {"time": {"integrator": "euler", "dt": 1e-3},
                            "relax": {"method": "g", "g_steps": 10, "check_every": 1,
                                      "tolerance": tol, "max_iterations": args.naive_sweeps}},

@@ -448,3 +448,26 @@ def _toml(v: Any) -> str:
     if isinstance(v, (tuple, list)):
         return "[" + ", ".join(_toml(x) for x in v) + "]"
     return '"' + str(v).replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def scene_variant(base: Path | str, changes: dict[str, Any], name: str,
+                  out: Path | str) -> Path:
+    """Write ``base`` with ``changes`` applied as a resolved scene file ``out``.
+
+    ``changes`` maps a section to a table of keys to set (merged into the base's
+    section), or to None to drop the section (an effect); top-level keys take values.
+    The result is validated like any scene. Returns ``out``.
+    """
+    base, out = Path(base), Path(out)
+    with open(base, "rb") as fh:
+        data = tomllib.load(fh)
+    for section, values in changes.items():
+        if values is None:
+            data.pop(section, None)
+        elif isinstance(values, dict):
+            data[section] = {**data.get(section, {}), **values}
+        else:
+            data[section] = values
+    data["name"] = name
+    out.write_text(scene_to_toml(scene_from_dict(data, out)))
+    return out

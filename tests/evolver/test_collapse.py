@@ -1,8 +1,6 @@
 """The friction-law collapse on the quick scene (issue acceptance, brief §3-4)."""
 
 import json
-import math
-import os
 import signal
 import subprocess
 import sys
@@ -14,6 +12,7 @@ import pandas as pd
 import pytest
 
 from analysis.snapshot import read as read_snapshot
+from orchestrate.scene import scene_variant
 
 ROOT = Path(__file__).resolve().parents[2]
 QUICK = ROOT / "runs" / "hemicatenoid_n23_s5_quick.toml"
@@ -30,17 +29,7 @@ def run(scene: Path, out: Path, *extra: str, check: bool = True) -> subprocess.C
 
 def variant(tmp_path: Path, name: str, **changes: dict) -> Path:
     """The quick scene with some keys changed (``section={key: value}``), resolved."""
-    import tomllib
-
-    from orchestrate.scene import scene_from_dict, scene_to_toml
-
-    data = tomllib.loads(QUICK.read_text())
-    for section, values in changes.items():
-        data.setdefault(section, {}).update(values)
-    data["name"] = name
-    p = tmp_path / f"{name}.toml"
-    p.write_text(scene_to_toml(scene_from_dict(data, p)))
-    return p
+    return scene_variant(QUICK, changes, name, tmp_path / f"{name}.toml")
 
 
 @pytest.fixture(scope="module")

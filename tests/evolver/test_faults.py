@@ -14,25 +14,16 @@ import pandas as pd
 import pytest
 
 from orchestrate.__main__ import main
+from orchestrate.scene import scene_variant
 
 ROOT = Path(__file__).resolve().parents[2]
 QUICK = ROOT / "runs" / "hemicatenoid_n23_s5_quick.toml"
 
 
 def scene(tmp_path: Path, name: str, **changes: dict) -> Path:
-    import tomllib
-
-    from orchestrate.scene import scene_from_dict, scene_to_toml
-
-    data = tomllib.loads(QUICK.read_text())
     # fixed Euler steps: the tests stop runs after a given number of steps
-    data["time"] = {"integrator": "euler", "dt": 2e-3}
-    for section, values in changes.items():
-        data.setdefault(section, {}).update(values)
-    data["name"] = name
-    p = tmp_path / f"{name}.toml"
-    p.write_text(scene_to_toml(scene_from_dict(data, p)))
-    return p
+    changes = {"time": {"integrator": "euler", "dt": 2e-3}, **changes}
+    return scene_variant(QUICK, changes, name, tmp_path / f"{name}.toml")
 
 
 def start(scene_path: Path, out: Path, *extra: str) -> subprocess.Popen:

@@ -23,7 +23,7 @@ from scipy.spatial import cKDTree
 
 from analysis.snapshot import read as read_snapshot
 from orchestrate.catenoid import catenoid
-from orchestrate.scene import scene_from_dict, scene_to_toml
+from orchestrate.scene import scene_variant
 
 from stress_table import RESULTS
 
@@ -49,18 +49,7 @@ EXPECTED = {
 
 
 def scene(tmp_path: Path, name: str, changes: dict, base: Path = QUICK) -> Path:
-    data = tomllib.loads(base.read_text())
-    for section, values in changes.items():
-        if values is None:
-            data.pop(section, None)  # remove a declared effect
-        elif isinstance(values, dict):
-            data.setdefault(section, {}).update(values)
-        else:
-            data[section] = values
-    data["name"] = name
-    p = tmp_path / f"{name}.toml"
-    p.write_text(scene_to_toml(scene_from_dict(data, p)))
-    return p
+    return scene_variant(base, changes, name, tmp_path / f"{name}.toml")
 
 
 def run(tmp_path: Path, name: str, changes: dict, base: Path = QUICK) -> tuple[dict, pd.DataFrame, Path]:
