@@ -126,7 +126,7 @@ bench-cost: runs/bench/cost.csv ## CPU per step against vertex count, share of t
 runs/bench/cost.csv: $(CODE) | setup
 	$(PY) -m orchestrate.bench_cost --out $(@D)
 
-bench-naive: runs/bench/naive_vs_standard.json ## standard preset against a naive gradient-step loop (~1 h)
+bench-naive: runs/bench/naive_vs_standard.json ## standard preset against a naive gradient-step loop (~20 min)
 runs/bench/naive_vs_standard.json: $(CODE) | setup
 	$(PY) -m orchestrate.bench_naive --out $(@D)
 

@@ -1,13 +1,15 @@
 """Benchmark: the project's standard preset against a naive friction-law loop.
 
 Usage: ``python -m orchestrate.bench_naive [--out runs/bench] [--reference RUN_DIR]``
-(``make bench-naive``; the naive run takes about an hour). Both runs use the default
+(``make bench-naive``; about 20 minutes). Both runs use the default
 scene (n = 2/3, stretch 5%) at the standard mesh, on this machine, one after the other:
 
 * ``standard``: the ``standard`` preset (adaptive Heun-Euler, Newton relaxation);
 * ``naive``: explicit Euler at the published ``dt = 1e-3`` relaxing by plain gradient
   steps only (``g``, 10 per sweep), checked every step to the same tolerance as the
-  standard preset, at most ``--naive-sweeps`` sweeps per step.
+  standard preset, at most ``--naive-sweeps`` (10) sweeps per step, no health checks
+  (it never reaches the tolerance, and its first step already fails the dissipation
+  balance: a plain loop has neither).
 
 Errors in ``t_pinch`` and ``theta*`` are against ``--reference`` (default: the finest case
 of ``runs/accuracy_adaptive``, the same mesh with the time error made negligible), or a
@@ -57,7 +59,7 @@ def main(argv: list[str] | None = None) -> int:
                                 description=__doc__.split("\n")[0])
     p.add_argument("--out", type=Path, default=RUNS / "bench")
     p.add_argument("--reference", type=Path)
-    p.add_argument("--naive-sweeps", type=int, default=100)
+    p.add_argument("--naive-sweeps", type=int, default=10)
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     work = args.out / "naive_vs_standard"
@@ -71,7 +73,8 @@ def main(argv: list[str] | None = None) -> int:
     tol = load_scene(BASE).relax.tolerance
     naive = _run("naive", {"time": {"integrator": "euler", "dt": 1e-3},
                            "relax": {"method": "g", "g_steps": 10, "check_every": 1,
-                                     "tolerance": tol, "max_iterations": args.naive_sweeps}},
+                                     "tolerance": tol, "max_iterations": args.naive_sweeps},
+                           "health": {"enabled": False}},
                  work)
     ref, std, nav = _qois(ref_dir), _qois(standard), _qois(naive)
     err = {name: {q: abs(r[q] - ref[q]) for q in ("t_pinch", "theta_star")}

@@ -321,6 +321,8 @@ class Collapse:
             try:
                 result, predicted = self._substeps(dt, substeps)
                 area_change = f.mesh.area() * self.scale - area_before
+                if not sc.health.enabled:
+                    return result, Health(), 0, area_change, predicted
                 full = (self.state.step + 1) % sc.health.every == 0 or substeps > 1
                 health = check(f.mesh, f.chains, f._cos_all(), sc.health,
                                sc.plate.thickness / 2 if sc.plate else None, full=full)

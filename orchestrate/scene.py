@@ -162,6 +162,8 @@ class Relax:
 class HealthChecks:
     """Per-step health checks and their thresholds (see orchestrate.health)."""
 
+    enabled: bool = _f(True, "true or false (false: no checks, no remedies: the naive loop "
+                             "of the benchmarks)")
     min_angle_deg: float = _f(1.0, "a number in [0, 60) (smallest facet angle allowed, deg)",
                               lambda a: 0 <= a < 60)
     skinny_deg: float = _f(10.0, "a number in (0, 60) (facets below this angle are counted)",
