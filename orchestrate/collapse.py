@@ -21,7 +21,6 @@ from pathlib import Path
 import numpy as np
 
 from orchestrate import measure
-from orchestrate.driver import EvolverError
 from orchestrate.dynamics import FilmDynamics, LoopState, Session
 from orchestrate.health import REMEDY, Health, check, check_step
 from orchestrate.spb import SpbError
@@ -29,7 +28,7 @@ from orchestrate.integrators import StepResult, make_integrator
 from orchestrate.pinch import cut_at_neck, zip_ribbon
 from orchestrate.progress import Progress
 from orchestrate.remesh import RemeshCounts
-from orchestrate.render import render_scene, scene_domain
+from orchestrate.render import blame_hand_edited, render_scene, scene_domain, write_film_datafile
 from orchestrate.rundir import CsvLog, RunDir, fill_since_pinch, now, read_json, write_json
 from orchestrate.scene import Scene
 
@@ -94,16 +93,10 @@ class Collapse:
         """Relax at ``half_separation`` with the SPB free to slide, stretch, fix the SPB,
         relax again: the state at step 0."""
         sc = self.scene
-        self.rd.write_text("film.fe", sc.datafile.read_text() if sc.datafile else render_scene(sc))
-        try:
-            self.session = Session(self.rd.file("film.fe"), self.labels,
-                                   self.rd.file("evolver.log"), timeout=sc.relax.timeout)
-        except EvolverError as exc:
-            if sc.datafile is None:
-                raise
-            raise EvolverError(str(exc).splitlines()[0].replace(str(self.rd.file("film.fe")),
-                                                                 f"{sc.datafile} (run as film.fe)"),
-                               tail=exc.tail, datafile=sc.datafile) from None
+        film = write_film_datafile(sc, self.rd.file("film.fe"))
+        with blame_hand_edited(sc, film):
+            self.session = Session(film, self.labels, self.rd.file("evolver.log"),
+                                   timeout=sc.relax.timeout)
         surface = self.session.surface
         surface.fix_plate(False)
         self.film = FilmDynamics(sc, self.session)

@@ -8,6 +8,8 @@ written this way reloads bit for bit.
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -16,8 +18,10 @@ import jinja2
 import numpy as np
 
 from orchestrate.catenoid import catenoid
+from orchestrate.driver import EvolverError
 from orchestrate.mesh import RINGS, Domain, Mesh, catenoid_mesh
 from orchestrate.paths import TEMPLATES
+from orchestrate.rundir import write_atomic
 from orchestrate.scene import Scene, template_name
 
 
@@ -121,3 +125,24 @@ def render_scene(scene: Scene, mesh: Mesh | None = None, zring: float | None = N
     assert zring is not None
     context = datafile_context(scene, mesh, zring, start or "a saved state")
     return render_datafile(template_name(scene), context, mesh)
+
+
+def write_film_datafile(scene: Scene, path: Path) -> Path:
+    """Write the datafile a run starts from: the scene's hand-edited ``.fe`` or the
+    rendered template. Returns ``path``."""
+    text = scene.datafile.read_text() if scene.datafile else render_scene(scene)
+    write_atomic(path, text)
+    return path
+
+
+@contextlib.contextmanager
+def blame_hand_edited(scene: Scene, film: Path) -> Iterator[None]:
+    """Re-raise Evolver's load errors against the user's hand-edited ``.fe`` (the file
+    they can fix) instead of its copy ``film`` in the run directory."""
+    try:
+        yield
+    except EvolverError as exc:
+        if scene.datafile is None:
+            raise
+        first = str(exc).splitlines()[0].replace(str(film), f"{scene.datafile} (run as {film.name})")
+        raise EvolverError(first, tail=exc.tail, datafile=scene.datafile) from None

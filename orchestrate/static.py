@@ -21,9 +21,8 @@ from pathlib import Path
 
 from orchestrate import measure
 from orchestrate.catenoid import D_CRITICAL, catenoid
-from orchestrate.driver import EvolverError
 from orchestrate.dynamics import FilmDynamics, Session
-from orchestrate.render import render_scene, scene_domain
+from orchestrate.render import blame_hand_edited, scene_domain, write_film_datafile
 from orchestrate.rundir import RunDir
 from orchestrate.scene import Scene
 
@@ -76,15 +75,9 @@ def relax_static(scene: Scene, datafile: Path, log_path: Path | None,
 
 def run_static(scene: Scene, rd: RunDir) -> dict:
     """``python -m orchestrate run`` for a static scene: writes ``summary.json``."""
-    rd.write_text("film.fe", scene.datafile.read_text() if scene.datafile else render_scene(scene))
-    try:
-        report = relax_static(scene, rd.file("film.fe"), rd.file("evolver.log"))
-    except EvolverError as exc:
-        if scene.datafile is None:
-            raise
-        raise EvolverError(str(exc).splitlines()[0].replace(str(rd.file("film.fe")),
-                                                             f"{scene.datafile} (run as film.fe)"),
-                           tail=exc.tail, datafile=scene.datafile) from None
+    film = write_film_datafile(scene, rd.file("film.fe"))
+    with blame_hand_edited(scene, film):
+        report = relax_static(scene, film, rd.file("evolver.log"))
     report["scene"] = scene.name
     rd.write_json("summary.json", report)
     return report

@@ -154,9 +154,15 @@ def sheet(run_dirs: Sequence[Path | str], out: Path | str, ms_per_unit: float | 
                    fontweight="bold",
                    bbox=dict(facecolor="white", edgecolor="none", alpha=0.8, pad=1.0))
         s_ = run.summary
+        if s_.get("integrator") == "adaptive":
+            # the adaptive stepper's dt varies: show its range, not the initial step
+            dts = ts["dt"].dropna() if "dt" in ts else pd.Series(dtype=float)
+            stepping = (f"adaptive dt {dts.min():.2g}-{dts.max():.2g}" if len(dts)
+                        else "adaptive")
+        else:
+            stepping = f"{s_.get('integrator', '?')} dt {s_.get('dt', '?')}"
         fig.suptitle(f"{run.name}: {style.n_text(run.n_label)}, stretch {s_.get('stretch', '?')}, "
-                     f"edge {s_.get('edge', '?')}, dt {s_.get('dt', '?')}, "
-                     f"{s_.get('integrator', '?')}; {s_.get('steps', '?')} steps, "
+                     f"edge {s_.get('edge', '?')}, {stepping}; {s_.get('steps', '?')} steps, "
                      f"$t_p$ = {s_.get('t_pinch', float('nan')):.4g}, "
                      f"wall {s_.get('wall_s', float('nan')):.0f} s, status {s_.get('status', '?')}",
                      fontsize=8.5)
