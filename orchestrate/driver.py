@@ -151,7 +151,7 @@ class Evolver:
         # And the kernel kills Evolver if Python dies without a chance to (SIGKILL):
         # left alone at end of input, Evolver spins re-prompting forever.
         self.proc = subprocess.Popen(
-            [str(self.binary), str(self.datafile)],
+            [str(self.binary), self.datafile.name],  # relative to cwd, which is its folder
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
             cwd=str(self.datafile.parent), start_new_session=True,
             preexec_fn=_die_with_parent)

@@ -157,3 +157,13 @@ def test_long_lines_are_refused_and_packing_keeps_them_short(cube):
 def test_missing_binary_is_a_clear_error(cube, tmp_path):
     with pytest.raises(EvolverError, match="make evolver"):
         Evolver(cube, binary=tmp_path / "nosuch")
+
+
+def test_a_datafile_given_relative_to_the_callers_directory_loads(tmp_path, monkeypatch):
+    # Evolver runs in the datafile's folder; a path relative to the caller's cwd (as
+    # `--out runs/x` gives) must still name the file (it once did not: "Cannot open").
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "cube.fe").write_text(CUBE)
+    monkeypatch.chdir(tmp_path)
+    with Evolver("sub/cube.fe") as ev:
+        assert "1" in ev.run("print vertex_count")
