@@ -137,7 +137,8 @@ accuracy: runs/accuracy/report.md ## what accuracy costs: sweeps of dt, integrat
 runs/accuracy_%/sweep.csv: runs/studies/accuracy/%.toml $(CODE) | setup
 	$(PY) -m orchestrate sweep $< --out $(@D)
 runs/accuracy/report.md: $(foreach s,$(STUDIES),runs/accuracy_$(s)/sweep.csv) $(ANALYSIS)
-	$(PY) -m analysis.accuracy --sweeps $(foreach s,$(STUDIES),runs/accuracy_$(s)) --out $(@D)
+	$(PY) -m analysis.accuracy --sweeps $(foreach s,$(STUDIES),runs/accuracy_$(s)) \
+	    --reference runs/accuracy_heun_dt --out $(@D)
 
 # -- housekeeping ---------------------------------------------------------------------
 clean: ## remove run outputs (runs/*/), keep the scenes

@@ -1,0 +1,40 @@
+"""The accuracy study's arithmetic on synthetic sweeps with known limits."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis.accuracy import QOIS, Knob, observed_orders, references, richardson, with_errors
+
+
+def sweep(h: np.ndarray, order: float) -> pd.DataFrame:
+    # every QoI behaves as f(h) = f0 + C h^p with known f0 (coarse to fine, as loaded)
+    f0 = {"t_pinch": 6.36, "theta_star": 67.6, "area_m02": 1.164, "max_neck_speed": 1.0}
+    df = pd.DataFrame({"value": h})
+    for k, q in enumerate(QOIS):
+        df[q] = f0[q] + (k + 1) * 0.3 * h ** order
+    return df, f0
+
+
+@pytest.mark.parametrize("order", [1.0, 2.0])
+def test_richardson_recovers_the_limit_and_orders_are_observed(order):
+    h = np.array([4e-3, 2e-3, 1e-3, 5e-4])
+    df, f0 = sweep(h, order)
+    refs = references(Knob("time.dt", order, "dt"), df)
+    for q in QOIS:
+        # exact for a pure power law, up to rounding of values O(10)
+        assert refs[q] == pytest.approx(f0[q], abs=1e-12)
+        assert observed_orders(df, q) == pytest.approx([order, order], abs=1e-6)
+    err = with_errors(df, refs)
+    assert err["err_t_pinch"].to_numpy() == pytest.approx(0.3 * h ** order, rel=1e-6)
+
+
+def test_knob_without_order_uses_its_finest_case():
+    df, _ = sweep(np.array([1e-3, 1e-5, 1e-7]), 1.0)
+    refs = references(Knob("relax.tolerance", None, "relax"), df)
+    assert refs["t_pinch"] == df["t_pinch"].iloc[-1]
+
+
+def test_richardson_formula():
+    # f(h) = 2 + h^2 at h = 0.1 (fine) and 0.2 (coarse) -> 2
+    assert richardson(2.01, 2.04, 2.0, 2.0) == pytest.approx(2.0)
