@@ -209,6 +209,7 @@ def frontier_plot(table: pd.DataFrame, path: Path) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter
 
     fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
     for ax, q in zip(axes.ravel(), QOIS):
@@ -217,8 +218,11 @@ def frontier_plot(table: pd.DataFrame, path: Path) -> None:
             ok = np.isfinite(e) & (e > 0)
             if ok.any():
                 ax.loglog(df.cpu_s[ok], e[ok], "o-", label=knob)
+        ax.xaxis.set_minor_formatter(NullFormatter())  # decades only: minor labels overlap
         ax.set_xlabel("CPU seconds (Evolver + Python)")
         ax.set_ylabel(f"error in {QOI_LABEL[q]}")
+        if q == "max_neck_speed":  # Psi -> 0 at the neck: the speed saturates at v0
+            ax.set_title("saturates at $v_0$ in every case (a check, not a knob)", fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
     axes[0, 0].legend(fontsize=8)
     fig.suptitle("What accuracy costs: n = 2/3, stretch 5% (each knob around the default)")
