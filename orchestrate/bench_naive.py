@@ -12,8 +12,8 @@ scene (n = 2/3, stretch 5%) at the standard mesh, on this machine, one after the
   balance: a plain loop has neither).
 
 Errors in ``t_pinch`` and ``theta*`` are against ``--reference`` (default: the finest case
-of ``runs/accuracy_adaptive``, the same mesh with the time error made negligible), or a
-run made here with tolerance 1e-7 if there is none. Writes ``naive_vs_standard.json``:
+of ``runs/accuracy_heun_dt``, Heun at dt = 1e-3 on the same mesh, converged in time to
+~1e-6 in ``t_pinch`` by the accuracy study), or such a run made here if there is none. Writes ``naive_vs_standard.json``:
 ``cpu_s_standard``, ``cpu_s_naive``, ``ratio``, the errors, and whether the naive loop
 reached the standard's error at all (if not, the ratio is a lower bound: it spent that
 CPU time for a larger error).
@@ -66,9 +66,9 @@ def main(argv: list[str] | None = None) -> int:
     work.mkdir(parents=True, exist_ok=True)
     ref_dir = args.reference
     if ref_dir is None:
-        finest = RUNS / "accuracy_adaptive" / "error_tolerance=1e-06"
+        finest = RUNS / "accuracy_heun_dt" / "dt=0.001"
         ref_dir = finest if (finest / "summary.json").exists() else \
-            _run("reference", {"time": {"integrator": "adaptive", "error_tolerance": 1e-7}}, work)
+            _run("reference", {"time": {"integrator": "heun", "dt": 1e-3}}, work)
     standard = _run("standard", {}, work)
     tol = load_scene(BASE).relax.tolerance
     naive = _run("naive", {"time": {"integrator": "euler", "dt": 1e-3},
