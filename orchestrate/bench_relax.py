@@ -203,6 +203,7 @@ def _plot(rows: list[dict], path: Path, tol: float) -> None:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    colour = {m: f"C{k}" for k, m in enumerate(METHODS)}  # the same in both panels
     for ax, kind in zip(axes, ("stretch", "spb_step")):
         for method in METHODS:
             pts = [r for r in rows if r["situation"] == kind and r["method"] == method]
@@ -210,15 +211,19 @@ def _plot(rows: list[dict], path: Path, tol: float) -> None:
                 continue
             key = "area_cpu_s" if kind == "stretch" else "cos_cpu_s"
             ok = [r for r in pts if r[key] is not None]
+            missed = len(pts) - len(ok)
+            label = method + (f" (cap reached at {missed} of {len(pts)} meshes)" if missed else "")
             if ok:
                 ax.loglog([r["vertices"] for r in ok], [max(r[key], 1e-5) for r in ok], "o-",
-                          label=method)
+                          color=colour[method], label=label)
+            else:  # an empty entry, so the legend says the method never got there
+                ax.plot([], [], "o-", color=colour[method], label=f"{method} (never reached)")
         ax.set_xlabel("vertices")
         ax.set_title({"stretch": f"catenoid stretched 0.62 -> 0.65 R: area to {tol:g}",
                       "spb_step": "after one SPB step: cos(Psi) to 1e-6"}[kind], fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
     axes[0].set_ylabel("Evolver CPU seconds (relaxation only)")
-    axes[1].legend(title="missing: cap reached first", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
