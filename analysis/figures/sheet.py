@@ -156,7 +156,7 @@ def sheet(run_dirs: Sequence[Path | str], out: Path | str, ms_per_unit: float | 
         s_ = run.summary
         if s_.get("integrator") == "adaptive":
             # the adaptive stepper's dt varies: show its range, not the initial step
-            dts = ts["dt"].dropna() if "dt" in ts else pd.Series(dtype=float)
+            dts = ts["dt"][ts["dt"] > 0] if "dt" in ts else pd.Series(dtype=float)  # 0: cuts
             stepping = (f"adaptive dt {dts.min():.2g}-{dts.max():.2g}" if len(dts)
                         else "adaptive")
         else:
