@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 from matplotlib import colormaps
 from matplotlib.axes import Axes
-from matplotlib.ticker import MaxNLocator
+from matplotlib.ticker import MaxNLocator, NullFormatter
 
 from analysis import contour, martini, metrics
 from analysis.figures import style
@@ -201,3 +201,4 @@ def _martini_panels(run: Run, ax_t: Axes, ax_s: Axes, scale: float, near_ring: f
         ax_s.legend(loc="lower left")
     ax_t.legend(loc="lower right", fontsize=6.5)
     ax_s.set_ylabel(r"line-fit std near ring ($R$)")
+    ax_s.yaxis.set_minor_formatter(NullFormatter())  # decade labels only: no overlap
