@@ -106,7 +106,7 @@ fig7: $(FIG)/fig7.png ## Fig 7: cross-sections in the plane z = 0 before the pin
 fig8: $(FIG)/fig8.png ## Fig 8: area, neck radius, neck speed for n = 1, 2/3, 1/2
 table1: $(FIG)/table1.csv ## Table 1: the Martini-glass angle for n = 1/2, 2/3, 1
 movie: $(FIG)/movie.gif ## the collapse as an animated GIF (and MP4 with ffmpeg)
-figures: fig6 fig7 fig8 table1 $(foreach s,$(PAPER),runs/$(s)/.complete) ## every figure, from the full scenes
+figures: fig6 fig7 fig8 table1 movie $(foreach s,$(PAPER),runs/$(s)/.complete) ## every figure, from the full scenes
 	@for s in $(PAPER); do $(PY) -m analysis sheet --runs runs/$$s --out $(FIG)/$${s}_sheet.png; done
 figures-quick: $(FIGQ)/fig6.png $(FIGQ)/fig7.png $(FIGQ)/fig8.png $(FIGQ)/table1.csv ## every figure from the quick scenes, into runs/figures-quick/
 

@@ -88,6 +88,7 @@ def _plot(rows: list[dict], slope: float, path: Path) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter
 
     v = [r["vertices"] for r in rows]
     fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.6))
@@ -95,12 +96,15 @@ def _plot(rows: list[dict], slope: float, path: Path) -> None:
     a.loglog(v, [r["evolver_cpu_per_step_s"] for r in rows], "s--", label="Evolver CPU")
     a.set_xlabel("vertices")
     a.set_ylabel("CPU seconds per step")
-    a.set_title(f"slope {slope:.2f}", fontsize=10)
+    a.set_title(f"log-log slope {slope:.2f}", fontsize=10)
     a.legend()
     a.grid(True, which="both", alpha=0.3)
     b.semilogx(v, [100 * r["outside_evolver_share"] for r in rows], "o-")
-    b.axhline(5, color="gray", ls=":")
+    b.axhline(5, color="gray", ls=":", label="target 5%")
+    b.legend()
     b.set_xlabel("vertices")
+    for ax in (a, b):
+        ax.xaxis.set_minor_formatter(NullFormatter())  # minor labels overlap
     b.set_ylabel("wall time outside Evolver (%)")
     b.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
