@@ -86,6 +86,44 @@ def critical_separation(edge: float | None, lo: float = 0.60, hi: float = 0.70,
             "seconds": time.monotonic() - t0}
 
 
+def probe_stretch(factor: float, workdir: Path, base: dict) -> dict:
+    """Relax the film of the scene table ``base`` as a run starts it (meshed at its
+    ``half_separation``, stretched by ``factor``), with its SPB free, and report its
+    stability: the same discrete film the friction loop starts from."""
+    data = {k: (dict(v) if isinstance(v, dict) else v)
+            for k, v in base.items() if k not in ("friction", "stop")}
+    data.update(name="critical_stretch_probe", stretch={"factor": factor})
+    data["relax"] = {"method": "hessian_seek", "tolerance": 1e-9, "max_iterations": 40}
+    scene = scene_from_dict(data, workdir / "critical_stretch_probe.toml")
+    fe = workdir / "critical_stretch_probe.fe"
+    fe.write_text(render_scene(scene))
+    report = relax_static(scene, fe, None)
+    report["stable"] = bool(report["status"] == "ok" and report["lowest_eigenvalue"] > 0)
+    return report
+
+
+def critical_stretch(base: dict, lo: float = 0.0, hi: float = 0.05, tol: float = 1e-5,
+                     workdir: Path | None = None) -> dict:
+    """Bisect the stretch factor in ``[lo, hi]`` (stable at ``lo``, unstable at ``hi``)
+    to ``tol`` for the film of the scene table ``base``; ``d_critical`` is the
+    half-separation at the fold, ``d0 (1 + factor)``, of this discrete film."""
+    t0 = time.monotonic()
+    d0 = float(base.get("geometry", {}).get("half_separation", 0.65))
+    with tempfile.TemporaryDirectory() as tmp:
+        wd = Path(workdir or tmp)
+        if not probe_stretch(lo, wd, base)["stable"] or probe_stretch(hi, wd, base)["stable"]:
+            raise RuntimeError(f"stretch [{lo}, {hi}] does not bracket the fold")
+        while hi - lo > tol:
+            mid = 0.5 * (lo + hi)
+            r = probe_stretch(mid, wd, base)
+            log.info("stretch %.6f: d = %.6f %s", mid, d0 * (1 + mid),
+                     "stable" if r["stable"] else "unstable")
+            lo, hi = (mid, hi) if r["stable"] else (lo, mid)
+    f_c = 0.5 * (lo + hi)
+    return {"stretch_critical": f_c, "d_critical": d0 * (1 + f_c), "bracket": [lo, hi],
+            "seconds": time.monotonic() - t0}
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m orchestrate.critical", description=__doc__.split("\n")[0])
     p.add_argument("--out", type=Path, default=RUNS / "critical")

@@ -131,37 +131,63 @@ def test_stretch_one_percent_settles(tmp_path):
     assert ts.neck_radius.iloc[-1] > 0.55
 
 
+#: Near-threshold runs keep their start mesh: remeshing would change the discrete film,
+#: and with it the threshold the eps are measured from (by ~1e-3 in d on this mesh).
+FROZEN_MESH = {"mesh": {"remesh_every": 0}}
+
+
 def _discrete_threshold(tmp_path: Path) -> float:
-    """d_c of the draft hemicatenoid (free SPB) by bisection on the Hessian."""
-    from orchestrate.critical import critical_separation
+    """d_c of the draft hemicatenoid as the runs start it (meshed at d = 0.65 R, then
+    stretched; SPB free), by bisection of the stretch on the sign of the lowest Hessian
+    eigenvalue. Meshing directly at each trial d (orchestrate.critical.critical_separation)
+    gives another discrete film whose threshold differs by O(h^2) ~ 1e-3 R: as much as
+    the smallest eps here."""
+    from orchestrate.critical import critical_stretch
 
     data = tomllib.loads(QUICK.read_text())
     base = {k: v for k, v in data.items() if k in ("preset", "geometry", "plate", "symmetry",
                                                     "mesh")}
-    return critical_separation(None, lo=0.64, hi=0.68, tol=2e-5, base=base,
-                               workdir=tmp_path)["d_critical"]
+    return critical_stretch(base, lo=0.0, hi=0.05, tol=2e-6, workdir=tmp_path)["d_critical"]
 
 
 @pytest.mark.stress
 def test_near_threshold_collapse_time_scaling(tmp_path):
+    from scipy.optimize import curve_fit
+
     d_c = _discrete_threshold(tmp_path)
-    eps = np.array([0.004, 0.008, 0.016])
+    eps = np.array([0.001, 0.002, 0.004, 0.008, 0.016])
     times = []
     for e in eps:
         factor = d_c * (1 + e) / 0.65 - 1
         summary, ts, _ = run(tmp_path, f"eps{e}", {"stretch": {"factor": float(factor)},
                                                    "friction": {"exponent": "1"},
-                                                   "stop": {"after_pinch": 0, "t_max": 200}})
+                                                   "stop": {"after_pinch": 0, "t_max": 200},
+                                                   **FROZEN_MESH})
         assert pinched_ok(summary), summary["status"]
         times.append(summary["t_pinch"])
-    slope = float(np.polyfit(np.log(eps), np.log(times), 1)[0])
+    times = np.array(times)
+    # Saddle-node bottleneck: for dx/dt = eps + x^2 (n = 1: v ~ cos Psi ~ force) the
+    # passage takes pi/sqrt(eps) minus an O(1) time (1/|x0| + 1/x1, the approach and the
+    # collapse), so t_p = A (eps - eps0)^p + B with p = 1/2 - 1/n = -1/2; eps0 absorbs
+    # the difference between the moving discrete film's threshold and the probed one
+    # (measured 6e-4: O(h^2) on this mesh). A bare log-log slope mixes in B < 0 and eps0
+    # (measured -0.83 with remeshing, -0.70 without, steepening as eps -> 0).
+    law = lambda e, A, B, e0, p: A * (e - e0) ** p + B  # noqa: E731
+    e0_max = 0.99 * eps.min()  # the threshold lies below every eps that collapsed
+    (A, B, e0, p), _ = curve_fit(law, eps, times, p0=(0.7, -1.0, 0.0, -0.5),
+                                 bounds=([0, -50, -0.01, -2], [100, 50, e0_max, 0]))
+    half = lambda e, A, B, e0: law(e, A, B, e0, -0.5)  # noqa: E731
+    fit, _ = curve_fit(half, eps, times, p0=(0.7, -1.0, 0.0),
+                       bounds=([0, -50, -0.01], [100, 50, e0_max]))
+    misfit = float(np.max(np.abs(half(eps, *fit) / times - 1)))
     RESULTS.append({"case": "near_threshold", "expected": EXPECTED["near_threshold"],
-                    "outcome": f"d_c(mesh) = {d_c:.5f}, t_p = {np.round(times, 2).tolist()}, "
-                               f"slope {slope:.2f}",
+                    "outcome": f"t_p = {np.round(times, 2).tolist()}; fitted p = {p:.3f}, "
+                               f"eps0 = {e0:.1e}; p = -1/2 fits to {100 * misfit:.1f}%",
                     "steps": 0, "wall_s": 0.0, "health": "-"})
-    # saddle-node bottleneck: t ~ eps^(1/2 - 1/n) = eps^(-1/2) for n = 1; the finite
-    # start (time to reach the bottleneck) flattens the measured slope at these eps.
-    assert -0.75 < slope < -0.3, (times, slope)
+    # measured p = -0.557 +- 0.01 (fit), misfit 1.9%: the band rejects p = -1 and p = 0;
+    # eps0 must stay within the mesh's O(h^2) threshold error, well below the eps used.
+    assert -0.65 < p < -0.4, (times.tolist(), p, e0)
+    assert abs(e0) < 0.9e-3 and misfit < 0.05, (times.tolist(), e0, misfit)
 
 
 @pytest.mark.stress
