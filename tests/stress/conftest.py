@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from stress_table import RESULTS
 
 
@@ -16,3 +18,13 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     for r in RESULTS:
         tr.write_line(f"{r['case']:<24} {r['expected'][:46]:<46} {r['outcome'][:40]:<40} "
                       f"{r['steps']:>6} {r['wall_s']:>7.1f}  {r['health']}")
+    if config.option.markexpr != "stress":  # a subset (make test): keep the full table
+        return
+    # the same table, untruncated, as Markdown for the README
+    out = Path(__file__).resolve().parents[2] / "runs" / "stress" / "stress_table.md"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    rows = ["| case | expected | outcome | steps | wall s | worst health |", "|---|---|---|---|---|---|"]
+    rows += [f"| {r['case']} | {r['expected']} | {r['outcome']} | {r['steps']} | "
+             f"{r['wall_s']:.1f} | {r['health']} |" for r in RESULTS]
+    out.write_text("\n".join(rows) + "\n")
+    tr.write_line(f"table written to {out}")
