@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from orchestrate.driver import die_with_parent
 from orchestrate.paths import ROOT, RUNS
 from orchestrate.rundir import write_atomic, write_json
 from orchestrate.scene import scene_variant
@@ -39,7 +40,7 @@ def run_level(edge: float, steps: int, workdir: Path, base: Path = BASE) -> dict
                          f"cost_edge{edge}", workdir / f"cost_{edge}.toml")
     out = workdir / f"cost_{edge}"
     subprocess.run([sys.executable, "-m", "orchestrate", "run", str(path), "--out", str(out),
-                    "--quiet", "--force"], check=True, cwd=ROOT)
+                    "--quiet", "--force"], check=True, cwd=ROOT, preexec_fn=die_with_parent)
     s = json.loads((out / "summary.json").read_text())
     import pandas as pd
 

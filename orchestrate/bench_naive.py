@@ -28,6 +28,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+from orchestrate.driver import die_with_parent
 from orchestrate.paths import ROOT, RUNS
 from orchestrate.rundir import write_json
 from orchestrate.scene import load_scene, scene_variant
@@ -44,7 +45,7 @@ def _run(name: str, changes: dict, out: Path) -> Path:
         log.info("%s: already done", name)
         return run_dir
     subprocess.run([sys.executable, "-m", "orchestrate", "run", str(path), "--out", str(run_dir),
-                    "--quiet", "--force"], cwd=ROOT, check=False)
+                    "--quiet", "--force"], cwd=ROOT, check=False, preexec_fn=die_with_parent)
     return run_dir
 
 

@@ -154,7 +154,7 @@ class Evolver:
             [str(self.binary), self.datafile.name],  # relative to cwd, which is its folder
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
             cwd=str(self.datafile.parent), start_new_session=True,
-            preexec_fn=_die_with_parent)
+            preexec_fn=die_with_parent)
         _live.add(self)
         self._selector = selectors.DefaultSelector()
         self._selector.register(self.proc.stdout, selectors.EVENT_READ)
@@ -380,7 +380,7 @@ def _elide_input(payload: str, keep: int = 6) -> str:
     return "".join(lines[:keep]) + f"[... {len(lines) - keep - 1} more lines ...]\n" + lines[-1]
 
 
-def _die_with_parent() -> None:  # pragma: no cover - runs in the child
+def die_with_parent() -> None:  # pragma: no cover - runs in the child
     """In the child before exec: ask Linux for SIGKILL when the parent dies."""
     try:
         import ctypes

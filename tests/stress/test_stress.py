@@ -23,6 +23,7 @@ from scipy.spatial import cKDTree
 
 from analysis.snapshot import read as read_snapshot
 from orchestrate.catenoid import catenoid
+from orchestrate.driver import die_with_parent
 from orchestrate.scene import scene_variant
 
 from stress_table import RESULTS
@@ -57,7 +58,7 @@ def run(tmp_path: Path, name: str, changes: dict, base: Path = QUICK) -> tuple[d
     out = tmp_path / name
     proc = subprocess.run([sys.executable, "-m", "orchestrate", "run", str(path), "--out",
                            str(out), "--quiet"], cwd=ROOT, capture_output=True, text=True,
-                          timeout=3600)
+                          timeout=3600, preexec_fn=die_with_parent)  # no orphan if pytest dies
     summary = json.loads((out / "summary.json").read_text())
     ts = pd.read_csv(out / "timeseries.csv") if (out / "timeseries.csv").exists() else pd.DataFrame()
     assert proc.returncode in (0, 1), proc.stderr
