@@ -1,7 +1,7 @@
 """Read a run directory written by the orchestrator (read-only).
 
 A run directory holds ``summary.json``, ``scene.toml``, ``timeseries.csv``,
-``spb.csv``, ``snapshots.csv`` and ``snapshots/step_XXXXXXX.fe``. :func:`load_run`
+``spb.csv``, ``snapshots.csv`` and ``snapshots/step_XXXXXXX.dmp`` (Evolver dumps). :func:`load_run`
 reads the first five, checks the columns and keys the analysis relies on, and adds
 one derived column ``tau`` to every table:
 
