@@ -1,8 +1,8 @@
 """Read a run directory written by the orchestrator (read-only).
 
 A run directory holds ``summary.json``, ``scene.toml``, ``timeseries.csv``,
-``spb.csv``, ``snapshots.csv`` and ``snapshots/step_XXXXXXX.dmp`` (Evolver dumps). :func:`load_run`
-reads the first five, checks the columns and keys the analysis relies on, and adds
+``spb.csv``, ``snapshots.csv`` and ``snapshots/step_XXXXXXX.dmp`` (Evolver dumps).
+:func:`load_run` reads the first five, checks the columns and keys the analysis relies on, and adds
 one derived column ``tau`` to every table:
 
     tau = t_minus_tp / time_unit      (t - t_p in R/v0)
