@@ -2,8 +2,8 @@
 
 A run directory holds ``summary.json``, ``scene.toml``, ``timeseries.csv``,
 ``spb.csv``, ``snapshots.csv`` and ``snapshots/step_XXXXXXX.dmp`` (Evolver dumps).
-:func:`load_run` reads the first five, checks the columns and keys the analysis relies on, and adds
-one derived column ``tau`` to every table:
+:func:`load_run` reads the first five, checks the columns and keys the analysis
+relies on, and adds one derived column ``tau`` to every table:
 
     tau = t_minus_tp / time_unit      (t - t_p in R/v0)
 
