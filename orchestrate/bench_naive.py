@@ -13,7 +13,8 @@ scene (n = 2/3, stretch 5%) at the standard mesh, on this machine, one after the
 
 Errors in ``t_pinch`` and ``theta*`` are against ``--reference`` (default: the finest case
 of ``runs/accuracy_heun_dt``, Heun at dt = 1e-3 on the same mesh, converged in time to
-~1e-6 in ``t_pinch`` by the accuracy study), or such a run made here if there is none. Writes ``naive_vs_standard.json``:
+~1e-6 in ``t_pinch`` by the accuracy study), or such a run made here if there is none.
+Writes ``naive_vs_standard.json``:
 ``cpu_s_standard``, ``cpu_s_naive``, ``ratio``, the errors, and whether the naive loop
 reached the standard's error at all (if not, the ratio is a lower bound: it spent that
 CPU time for a larger error).
