@@ -64,7 +64,7 @@ test-fast: venv ## only the tests that need no Evolver
 physics: setup ## long physics runs checked against exact results (pytest -m physics)
 	$(PY) -m pytest -m physics
 
-stress: setup ## the stress suite of hard cases, with its table (pytest -m stress)
+stress: setup ## the stress suite of hard cases, with its table (pytest -m stress; ~16 min)
 	$(PY) -m pytest -m stress -s
 
 # -- scenes --------------------------------------------------------------------------
@@ -126,14 +126,14 @@ bench-cost: runs/bench/cost.csv ## CPU per step against vertex count, share of t
 runs/bench/cost.csv: $(CODE) | setup
 	$(PY) -m orchestrate.bench_cost --out $(@D)
 
-bench-naive: runs/bench/naive_vs_standard.json ## standard preset against a naive gradient-step loop (~20 min)
+bench-naive: runs/bench/naive_vs_standard.json ## standard preset against a naive gradient-step loop (~20 min: 16 naive + 2 standard)
 runs/bench/naive_vs_standard.json: $(CODE) | setup
 	$(PY) -m orchestrate.bench_naive --out $(@D)
 
 bench: bench-relax bench-cost bench-naive ## every benchmark
 
 STUDIES := euler_dt heun_dt adaptive relax mesh
-accuracy: runs/accuracy/report.md ## what accuracy costs: sweeps of dt, integrator, tolerances, mesh (~1 h)
+accuracy: runs/accuracy/report.md ## what accuracy costs: sweeps of dt, integrator, tolerances, mesh (~40 min on 2 cores)
 runs/accuracy_%/sweep.csv: runs/studies/accuracy/%.toml $(CODE) | setup
 	$(PY) -m orchestrate sweep $< --out $(@D)
 runs/accuracy/report.md: $(foreach s,$(STUDIES),runs/accuracy_$(s)/sweep.csv) $(ANALYSIS)
