@@ -143,10 +143,16 @@ class Surface:
                      for i, (x, _, z) in zip(ids.tolist(), points.tolist())]
         else:
             raise ValueError(f"axes must be 'xyz' or 'xz', not {axes!r}")
+        # Evolver recalculates the whole surface at the end of every command after an
+        # attribute change (autorecalc): once per moved vertex, O(N) each, which made a
+        # step's moves cost ~8x its Newton sweep. One recalculation after all of them
+        # gives the same film (the moves are in x and z; the constraint planes are
+        # y = t/2, x = 0, z = 0, and projections onto them commute with these moves).
+        block = "autorecalc off\n" + pack_statements(stmts) + "\nautorecalc on"
         if defer:
-            self._pending.append(pack_statements(stmts))
+            self._pending.append(block)
         else:
-            self._run(pack_statements(stmts))
+            self._run(block)
 
     def fix_plate(self, fixed: bool = True) -> None:
         """Hold the SPB (vertices on the plate) fixed while the film relaxes, or free it."""
