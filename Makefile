@@ -64,7 +64,7 @@ test-fast: venv ## only the tests that need no Evolver
 physics: setup ## long physics runs checked against exact results (pytest -m physics)
 	$(PY) -m pytest -m physics
 
-stress: setup ## the stress suite of hard cases, with its table (pytest -m stress; ~16 min)
+stress: setup ## the stress suite of hard cases, with its table (pytest -m stress; ~4 min)
 	$(PY) -m pytest -m stress -s
 
 # -- scenes --------------------------------------------------------------------------

@@ -1,7 +1,7 @@
 """Benchmark: what one time step costs against the number of vertices.
 
 Usage: ``python -m orchestrate.bench_cost [--out runs/bench] [--edges 0.08 0.056 0.04 0.028]
-[--steps 400]`` (``make bench-cost``; about five minutes). The default scene
+[--steps 400]`` (``make bench-cost``; about 30 s). The default scene
 (n = 2/3, stretch 5%) runs ``--steps`` Euler steps (dt = 1e-3) at each initial edge
 length (``edge_max = 1.5 edge``, ``spb_edge_max = 0.75 edge``); each run reports its Evolver CPU seconds, its Python CPU
 seconds and the wall seconds spent waiting for Evolver. Writes ``cost.csv``,
