@@ -1,5 +1,5 @@
 """Long physics runs at the published resolution (marker ``physics``: ``make physics``,
-about 2.5 minutes). The same invariants as the quick-scene tests, where the
+about a minute). The same invariants as the quick-scene tests, where the
 mesh is fine enough to hold them tightly, and the exact threshold of the catenoid.
 """
 
