@@ -55,7 +55,7 @@ demo: setup ## run the default scene end to end and draw its summary figure
 	$(PY) -m analysis sheet --runs runs/hemicatenoid_n23_s5 --out $(FIG)/hemicatenoid_n23_s5_sheet.png
 	@echo "figure: $(FIG)/hemicatenoid_n23_s5_sheet.png"
 
-test: setup ## run the test suite (unit + Evolver integration; ~4 min on 2 cores after set-up)
+test: setup ## run the test suite (unit + Evolver integration; ~2 min on 2 cores after set-up)
 	$(PY) -m pytest
 
 test-fast: venv ## only the tests that need no Evolver
@@ -126,7 +126,7 @@ bench-cost: runs/bench/cost.csv ## CPU per step against vertex count, share of t
 runs/bench/cost.csv: $(CODE) | setup
 	$(PY) -m orchestrate.bench_cost --out $(@D)
 
-bench-naive: runs/bench/naive_vs_standard.json ## standard preset against a naive gradient-step loop (~20 min: 16 naive + 2 standard)
+bench-naive: runs/bench/naive_vs_standard.json ## standard preset against a naive gradient-step loop (~14 min)
 runs/bench/naive_vs_standard.json: $(CODE) | setup
 	$(PY) -m orchestrate.bench_naive --out $(@D)
 

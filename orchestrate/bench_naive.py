@@ -1,7 +1,7 @@
 """Benchmark: the project's standard preset against a naive friction-law loop.
 
 Usage: ``python -m orchestrate.bench_naive [--out runs/bench] [--reference RUN_DIR]``
-(``make bench-naive``; about 20 minutes). Both runs use the default
+(``make bench-naive``; about 14 minutes). Both runs use the default
 scene (n = 2/3, stretch 5%) at the standard mesh, on this machine, one after the other:
 
 * ``standard``: the ``standard`` preset (adaptive Heun-Euler, Newton relaxation);
