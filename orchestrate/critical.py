@@ -37,24 +37,35 @@ log = logging.getLogger(__name__)
 EIGHTH_CATENOID = {"symmetry": {"mirrors": ["x", "y", "z"]}}
 
 
+def _probe_table(base: dict, stretch: float) -> dict:
+    """A copy of the scene table ``base`` as a static probe: no friction or stop, stretched
+    by ``stretch``, relaxed by Newton with line search to 1e-9."""
+    data = {k: (dict(v) if isinstance(v, dict) else v)
+            for k, v in base.items() if k not in ("friction", "stop")}
+    data.update(stretch={"factor": stretch})
+    data["relax"] = {"method": "hessian_seek", "tolerance": 1e-9, "max_iterations": 40}
+    return data
+
+
+def _stability(data: dict, name: str, workdir: Path) -> dict:
+    """Render and relax the probe table ``data``; ``stable`` when the relaxation converged
+    and the lowest Hessian eigenvalue is positive."""
+    scene = scene_from_dict({**data, "name": name}, workdir / f"{name}.toml")
+    fe = workdir / f"{name}.fe"
+    fe.write_text(render_scene(scene))
+    report = relax_static(scene, fe, None)
+    report["stable"] = bool(report["status"] == "ok" and report["lowest_eigenvalue"] > 0)
+    return report
+
+
 def probe(d: float, edge: float | None, workdir: Path, base: dict | None = None) -> dict:
     """Relax the film of ``base`` (a scene table, default the eighth catenoid; its SPB,
     if any, free) at half-separation ``d`` (in R) and report its stability."""
     start = min(d, D_CRITICAL * (1 - 1e-9))
-    stretch = d / start - 1.0
-    data = {k: (dict(v) if isinstance(v, dict) else v)
-            for k, v in (base or EIGHTH_CATENOID).items() if k not in ("friction", "stop")}
-    data.update(name="critical_probe", stretch={"factor": stretch})
+    data = _probe_table(base or EIGHTH_CATENOID, d / start - 1.0)
     data["geometry"] = {**data.get("geometry", {}), "half_separation": start}
     data["mesh"] = {**data.get("mesh", {}), **({"edge": edge} if edge else {})}
-    data["relax"] = {"method": "hessian_seek", "tolerance": 1e-9, "max_iterations": 40}
-    scene = scene_from_dict(data, workdir / "critical_probe.toml")
-    fe = workdir / "critical_probe.fe"
-    fe.write_text(render_scene(scene))
-    report = relax_static(scene, fe, None)
-    converged = report["status"] == "ok"
-    report["stable"] = bool(converged and report["lowest_eigenvalue"] > 0)
-    return report
+    return _stability(data, "critical_probe", workdir)
 
 
 def critical_separation(edge: float | None, lo: float = 0.60, hi: float = 0.70,
@@ -90,16 +101,7 @@ def probe_stretch(factor: float, workdir: Path, base: dict) -> dict:
     """Relax the film of the scene table ``base`` as a run starts it (meshed at its
     ``half_separation``, stretched by ``factor``), with its SPB free, and report its
     stability: the same discrete film the friction loop starts from."""
-    data = {k: (dict(v) if isinstance(v, dict) else v)
-            for k, v in base.items() if k not in ("friction", "stop")}
-    data.update(name="critical_stretch_probe", stretch={"factor": factor})
-    data["relax"] = {"method": "hessian_seek", "tolerance": 1e-9, "max_iterations": 40}
-    scene = scene_from_dict(data, workdir / "critical_stretch_probe.toml")
-    fe = workdir / "critical_stretch_probe.fe"
-    fe.write_text(render_scene(scene))
-    report = relax_static(scene, fe, None)
-    report["stable"] = bool(report["status"] == "ok" and report["lowest_eigenvalue"] > 0)
-    return report
+    return _stability(_probe_table(base, factor), "critical_stretch_probe", workdir)
 
 
 def critical_stretch(base: dict, lo: float = 0.0, hi: float = 0.05, tol: float = 1e-5,
