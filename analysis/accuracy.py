@@ -139,6 +139,11 @@ def references(knob: Knob, df: pd.DataFrame) -> dict[str, float]:
     return refs
 
 
+def reference_kind(knob: Knob) -> str:
+    """How :func:`references` gets a knob's reference, for the report."""
+    return f"Richardson, order {knob.order:g}" if knob.order else "finest case"
+
+
 def with_errors(df: pd.DataFrame, refs: dict[str, float]) -> pd.DataFrame:
     """``df`` with ``err_<qoi> = |qoi - refs[qoi]|`` columns."""
     df = df.copy()
@@ -172,7 +177,7 @@ def study(sweep_dirs: list[Path], out: Path, reference: Path | None = None) -> p
     if reference is not None:
         ref_knob, ref_df = load_sweep(reference)
         common = references(ref_knob, ref_df)
-        how = f"Richardson, order {ref_knob.order:g}" if ref_knob.order else "finest case"
+        how = reference_kind(ref_knob)
         lines += [f"Reference of every sweep on the default mesh: `{reference.name}` ({how}): "
                   + ", ".join(f"{q} = {common[q]:.6g}" for q in QOIS)
                   + ". The mesh sweep is its own reference.", ""]
@@ -182,7 +187,7 @@ def study(sweep_dirs: list[Path], out: Path, reference: Path | None = None) -> p
             refs, how = common, f"`{reference.name}`"
         else:
             refs = references(knob, df)
-            how = f"Richardson, order {knob.order:g}" if knob.order else "finest case"
+            how = reference_kind(knob)
         df = with_errors(df, refs)
         frames.append(df)
         lines += [f"## {knob.label} (`{d.name}`)", "",
