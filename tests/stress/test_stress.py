@@ -88,6 +88,15 @@ def pinched_ok(summary: dict) -> bool:
     return summary["status"] == "ok" and summary["pinched"]
 
 
+def pinch_case(tmp_path: Path, case: str, changes: dict) -> tuple[dict, pd.DataFrame]:
+    """Run a case expected to pinch cleanly: record it, check the pinch and the outputs."""
+    summary, ts, _ = run(tmp_path, case, changes)
+    record(case, summary, ts, f"{summary['status']}, t_p = {summary['t_pinch']:.2f}")
+    assert pinched_ok(summary)
+    assert_valid(ts)
+    return summary, ts
+
+
 @pytest.mark.stress
 def test_pre_pinch_saturation(tmp_path):
     summary, ts, _ = run(tmp_path, "pre_pinch_saturation", {})
@@ -101,20 +110,14 @@ def test_pre_pinch_saturation(tmp_path):
 
 @pytest.mark.stress
 def test_n_one_half(tmp_path):
-    summary, ts, _ = run(tmp_path, "n_1_2", {"friction": {"exponent": "1/2"}})
-    record("n_1_2", summary, ts, f"{summary['status']}, t_p = {summary['t_pinch']:.2f}")
-    assert pinched_ok(summary)
-    assert_valid(ts)
+    summary, ts = pinch_case(tmp_path, "n_1_2", {"friction": {"exponent": "1/2"}})
     assert summary["t_pinch"] > 10  # the creep is slow: v ~ cos^2
     assert ts[ts.phase == "collapse"].neck_speed.iloc[-1] < -0.97
 
 
 @pytest.mark.stress
 def test_n_four_thirds(tmp_path):
-    summary, ts, _ = run(tmp_path, "n_4_3", {"friction": {"exponent": "4/3"}})
-    record("n_4_3", summary, ts, f"{summary['status']}, t_p = {summary['t_pinch']:.2f}")
-    assert pinched_ok(summary)
-    assert_valid(ts)
+    pinch_case(tmp_path, "n_4_3", {"friction": {"exponent": "4/3"}})
 
 
 @pytest.mark.stress
@@ -193,21 +196,19 @@ def test_near_threshold_collapse_time_scaling(tmp_path):
 
 @pytest.mark.stress
 def test_stretch_fifteen_percent(tmp_path):
-    summary, ts, _ = run(tmp_path, "stretch_15pct", {"stretch": {"factor": 0.15}})
-    record("stretch_15pct", summary, ts, f"{summary['status']}, t_p = {summary['t_pinch']:.2f}")
-    assert pinched_ok(summary)
-    assert_valid(ts)
+    pinch_case(tmp_path, "stretch_15pct", {"stretch": {"factor": 0.15}})
 
 
 @pytest.mark.stress
-@pytest.mark.parametrize("case,thickness", [("plate_zero", 0.0), ("plate_thick", 0.05)])
-def test_plate_thickness(tmp_path, case, thickness):
-    summary, ts, out = run(tmp_path, case, {"plate": {"thickness": thickness}})
-    record(case, summary, ts, f"{summary['status'][:60]}, t_p = {summary['t_pinch']:.2f}")
-    if case == "plate_zero":
-        assert pinched_ok(summary)
-        assert_valid(ts)
-        return
+def test_plate_zero(tmp_path):
+    pinch_case(tmp_path, "plate_zero", {"plate": {"thickness": 0.0}})
+
+
+@pytest.mark.stress
+def test_plate_thick(tmp_path):
+    summary, ts, out = run(tmp_path, "plate_thick", {"plate": {"thickness": 0.05}})
+    record("plate_thick", summary, ts,
+           f"{summary['status'][:60]}, t_p = {summary['t_pinch']:.2f}")
     # On a thick plate the film left after the pinch leaves the plate at a small angle
     # near the SPB end and, on this coarse mesh, touches the plate face (measured: a free
     # vertex 0.004-0.007 R through it, two steps after the second ribbon cut). Contact
@@ -225,11 +226,8 @@ def test_plate_thickness(tmp_path, case, thickness):
 
 @pytest.mark.stress
 def test_coarse_mesh(tmp_path):
-    summary, ts, _ = run(tmp_path, "coarse_mesh", {"mesh": {"edge": 0.15, "edge_max": 0.22,
-                                                            "spb_edge_max": 0.15}})
-    record("coarse_mesh", summary, ts, f"{summary['status']}, t_p = {summary['t_pinch']}")
-    assert pinched_ok(summary)
-    assert_valid(ts)
+    pinch_case(tmp_path, "coarse_mesh", {"mesh": {"edge": 0.15, "edge_max": 0.22,
+                                                  "spb_edge_max": 0.15}})
 
 
 @pytest.mark.stress
