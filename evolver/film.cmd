@@ -33,6 +33,11 @@
 //                           topology (refine, delete, equiangulate, fix/unfix) the order
 //                           is the datafile export_film's, so the orchestrator reads the
 //                           rest of the mesh from the last export_film
+//   export_near             redirected to a file (export_near >>> "path"): the count,
+//                           then x y z p1 of the vertices listed in the integer array
+//                           near_ids (near_count of them, set by the orchestrator from
+//                           a whole export), as native binary doubles: the per-step
+//                           export, sized by the SPB and its neighbourhood
 //   export_edges            redirected to a file (export_edges >>> "path"): the edge
 //                           count, then the tail and head vertex ids of every edge, in
 //                           Evolver's order (a checkpoint writes its edges in that order,
@@ -109,6 +114,16 @@ procedure mvxz(integer vid, real px, real pz) {
 export_positions := {
   binary_printf "%lf", vertex_count;
   foreach vertex vv do binary_printf "%lf%lf%lf%lf", vv.x, vv.y, vv.z, vv.p1
+}
+
+near_count := 0
+define near_ids integer[1]
+
+export_near := {
+  binary_printf "%lf", near_count;
+  for (near_k := 1; near_k <= near_count; near_k += 1)
+    binary_printf "%lf%lf%lf%lf", vertex[near_ids[near_k]].x, vertex[near_ids[near_k]].y,
+      vertex[near_ids[near_k]].z, vertex[near_ids[near_k]].p1
 }
 
 export_edges := {

@@ -10,8 +10,11 @@ for the stored part of the film (the quarter, say); Evolver's film tension is 1.
 What crosses the pipe is kept small, since Evolver answers every input line with a
 prompt and parses text slowly: queued moves are written to a scratch command file,
 one statement list on one line, and the batch reads it (``read "moves.cmd"``); an
-export is the whole mesh only after a change of topology (or of the fixed flags), and
-otherwise the positions alone (``export_positions``), put into the last whole export.
+export is the whole mesh only after a change of topology (or of the fixed flags),
+otherwise the positions alone (``export_positions``), put into the last whole export,
+and between the steps that need the whole film only the vertices near the SPB
+(``export_near``, :mod:`orchestrate.evolver.tracked`). Every export brings the film's
+area with it (Evolver's ``total_area``, printed to 17 digits: exact).
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ import numpy as np
 
 from orchestrate.evolver.driver import MAX_LINE, Evolver, EvolverError, pack_statements
 from orchestrate.evolver.export import read_export, read_positions
+from orchestrate.evolver.tracked import Tracked, read_tracked
 from orchestrate.physics import plate_contact
 from orchestrate.physics.mesh import Mesh
 from orchestrate.physics.wall import Wall
@@ -82,7 +86,15 @@ class Surface:
         self._cleanup = weakref.finalize(self, shutil.rmtree, str(self._scratch), True)
         self._pending: list[str] = []  # deferred move statements, sent with the next batch
         self._topology: Mesh | None = None  # the last whole export, while still valid
-        self._positions_only = False  # the pending export is export_positions
+        self._mode = "whole"  # of the pending export: "whole", "positions" or "near"
+        #: the vertices export_near writes (None until set for this topology), and
+        #: whether the next sweep's export may be theirs alone (the film's choice)
+        self.tracked: Tracked | None = None
+        self.near_next = False
+        #: whether a free vertex may lie on the plate face (the film's view after its
+        #: last export): release_plate is a no-op otherwise and is not sent
+        self.may_touch = True
+        self.area = float("nan")  # total_area (R^2) with the last export
         self._pinned = False  # the last sweep held some plate contacts fixed
         self._last: Mesh | None = None  # the last export, whole or positions only
         self._face: float | None = None  # the plate face's height thick/2 (R)
@@ -140,18 +152,38 @@ class Surface:
         """The next export must be a whole one (after refine, delete, equiangulate,
         fix or unfix)."""
         self._topology = None
+        self.tracked = None  # its ids may be gone
 
-    def _export_command(self) -> str:
-        self._positions_only = self._topology is not None
-        what = "export_positions" if self._positions_only else "export_film"
-        return f'{what} >>> "{self._export}"'
+    def track(self, tracked: Tracked) -> None:
+        """Make ``tracked`` the vertices of ``export_near`` (sent with the next batch)."""
+        self.tracked = tracked
+        self._pending.extend(tracked.statements())
 
-    def _read_export(self) -> Mesh:
-        if self._positions_only:
+    def _export_command(self, near: bool = False) -> str:
+        """``near``: the tracked vertices alone, if there are tracked vertices."""
+        if self._topology is None:
+            self._mode = "whole"
+        else:
+            self._mode = "near" if near and self.tracked is not None else "positions"
+        what = {"whole": "export_film", "positions": "export_positions",
+                "near": "export_near"}[self._mode]
+        return f'{what} >>> "{self._export}"; printf "@A %.17g\\n", total_area'
+
+    def _read_export(self, out: str) -> Mesh:
+        m = re.search(r"@A (\S+)", out)
+        self.area = float(m.group(1)) if m else float("nan")
+        if self._mode == "near":
+            self._last = read_tracked(self._export, self._last, self.tracked)
+        elif self._mode == "positions":
             self._last = read_positions(self._export, self._topology)
         else:
             self._last = self._topology = read_export(self._export, self.labels)
         return self._last
+
+    @property
+    def whole(self) -> bool:
+        """Whether the last export was of every vertex."""
+        return self._mode != "near"
 
     def _touching(self) -> bool:
         """Whether a free vertex of the last export lies on the plate face: what
@@ -162,8 +194,7 @@ class Surface:
 
     def export(self) -> Mesh:
         """The current mesh (exact positions, Evolver's vertex ids)."""
-        self._run(self._export_command())
-        return self._read_export()
+        return self._read_export(self._run(self._export_command()))
 
     def in_evolver_order(self, mesh: Mesh) -> Mesh:
         """``mesh`` (this film's last export) with its edges in Evolver's order and
@@ -209,11 +240,11 @@ class Surface:
     def relax_and_export(self, method: str, g_steps: int = 20,
                          pin: bool = False) -> tuple[bool, Mesh]:
         """Deferred moves, one sweep and the export in a single batch (one round trip)."""
-        indefinite, _ = self._sweep(method, g_steps, export=True, pin=pin)
-        return indefinite, self._read_export()
+        indefinite, out = self._sweep(method, g_steps, export=True, pin=pin)
+        return indefinite, self._read_export(out)
 
     def _sweep(self, method: str, g_steps: int, export: bool,
-               pin: bool = False) -> tuple[bool, None]:
+               pin: bool = False) -> tuple[bool, str]:
         want_conj = method == "cg"
         if want_conj != self._conj:
             self._pending.append("conj_grad on" if want_conj else "conj_grad off")
@@ -225,13 +256,14 @@ class Surface:
             pinning = pin and self._touching()
             if pinning or self._pinned:
                 self._changed_topology()
+            if pin or self._pinned or self.may_touch:
+                cmd = _one_line("pin_contacts" if pin else "release_plate", cmd)
             self._pinned = pinning
-            cmd = _one_line("pin_contacts" if pin else "release_plate", cmd)
         if export:
-            cmd = _one_line(cmd, self._export_command())
+            cmd = _one_line(cmd, self._export_command(near=self.near_next))
         out = self._run(cmd, allow=(INDEFINITE, OFF_CONSTRAINT))
         self.sweeps += 1
-        return "WARNING 1825" in out, None
+        return "WARNING 1825" in out, out
 
     def factorisation(self, name: str) -> None:
         """How ``hessian`` factors the Hessian: ``"ysmp"`` (the Yale sparse matrix

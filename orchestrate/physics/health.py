@@ -85,19 +85,23 @@ class Health:
 
 
 def check(mesh: Mesh, chains: list[SpbChain], cos_psi: np.ndarray, settings,
-          wall: Wall | None, full: bool = True) -> Health:
+          wall: Wall | None, full: bool = True, only: np.ndarray | None = None) -> Health:
     """Geometric checks of one relaxed film (``settings``: the scene's ``[health]``).
 
     The facet checks (angles, folds) cost most; with ``full=False`` they are skipped
     (the loop runs them every ``health.every`` steps and on every retried step).
+    ``only``: the vertex checks on these vertices alone (mesh indices: the SPB's
+    neighbourhood, where a step between two whole exports knows the film), and no
+    facet checks.
     """
     h = Health()
-    if not (np.isfinite(mesh.points).all() and np.isfinite(cos_psi).all()):
+    pts = mesh.points if only is None else mesh.points[only]
+    if not (np.isfinite(pts).all() and np.isfinite(cos_psi).all()):
         h.fail("non_finite", "NaN or inf in the vertex coordinates or in cos Psi")
         return h
-    if full:
+    if full and only is None:
         _facet_checks(mesh, settings, h)
-    _constraint_checks(mesh, chains, settings, wall, h)
+    _constraint_checks(mesh, chains, settings, wall, h, only)
     return h
 
 
@@ -118,25 +122,32 @@ def _facet_checks(mesh: Mesh, settings, h: Health) -> None:
 
 
 def _constraint_checks(mesh: Mesh, chains: list[SpbChain], settings,
-                       wall: Wall | None, h: Health) -> None:
+                       wall: Wall | None, h: Health, only: np.ndarray | None = None) -> None:
     offsets = []
+    points = mesh.points if only is None else mesh.points[only]
+    ring = mesh.ring if only is None else mesh.ring[only]
+
+    def on_it(name: str) -> np.ndarray:
+        on = mesh.on_constraint(name)
+        return on if only is None else on[only]
+
     for name, normal in MIRROR_NORMALS.items():
         if name not in mesh.labels:
             continue
-        side = mesh.points @ np.array(normal)
-        on = mesh.on_constraint(name)
+        side = points @ np.array(normal)
+        on = on_it(name)
         offsets.append(np.abs(side[on]).max(initial=0.0))
         if (side < -settings.constraint_tol).any():
             worst = float(side.min())
             h.fail("off_constraint", f"a vertex is across the mirror {name} ({worst:.3g} R)")
     if wall is not None and wall.label in mesh.labels:
-        y = wall.gap(mesh.points)  # on the plate: y - t/2
-        offsets.append(np.abs(y[mesh.on_constraint(wall.label)]).max(initial=0.0))
+        y = wall.gap(points)  # on the plate: y - t/2
+        offsets.append(np.abs(y[on_it(wall.label)]).max(initial=0.0))
         # The plate is a one-sided constraint of every free vertex (plate_contact): a
         # vertex may lie on the face (contact, recorded as plate_contacts) but not below
         # it by more than rounding. A rod is not (yet): a hair inside it is contact, down
         # to penetration_tol. A ring ends on the wall: its vertices are not free.
-        free = ~mesh.on_constraint(wall.label) & (mesh.ring == 0)
+        free = ~on_it(wall.label) & (ring == 0)
         h.plate_gap = float(y[free].min(initial=np.inf))
         limit = PLATE_ROUNDING if wall.one_sided else settings.penetration_tol
         if h.plate_gap < -limit:

@@ -43,16 +43,21 @@ class Carry:
 
 
 def carry_along(mesh: Mesh, spb_index: np.ndarray, spb_displacement: np.ndarray,
-                length: float) -> Carry:
+                length: float, candidates: np.ndarray | None = None) -> Carry:
     """Displacements of the free vertices near the SPB (see the module docstring).
 
     ``spb_index``: mesh indices of all SPB vertices (moving or not);
-    ``spb_displacement``: their displacements, (k, 3).
+    ``spb_displacement``: their displacements, (k, 3); ``candidates``: the free
+    vertices that may be within ``length`` of the SPB, ascending (default: every free
+    vertex; :class:`orchestrate.run.neighbourhood.Neighbourhood` knows fewer).
     """
     if length <= 0 or len(spb_index) == 0:
         return Carry(np.zeros(0, int), np.zeros((0, 3)))
-    on_plate = mesh.on_constraint("plate")
-    free = np.flatnonzero(~mesh.fixed & (mesh.ring == 0) & ~on_plate)
+    if candidates is None:
+        on_plate = mesh.on_constraint("plate")
+        free = np.flatnonzero(~mesh.fixed & (mesh.ring == 0) & ~on_plate)
+    else:
+        free = candidates
     spb = mesh.points[spb_index]
     # Only vertices in the SPB's bounding box widened by `length` can be that close
     # (the margin is far above rounding): the query then visits the band alone.
@@ -80,11 +85,14 @@ def edge_lengths(mesh: Mesh) -> np.ndarray:
     return np.linalg.norm(p[mesh.edges[:, 1]] - p[mesh.edges[:, 0]], axis=1)
 
 
-def local_edge_length(mesh: Mesh, vertices: np.ndarray) -> np.ndarray:
-    """Shortest edge at each of ``vertices`` (R): the scale a move must stay below."""
-    at = np.zeros(len(mesh.points), bool)
-    at[vertices] = True
-    edges = mesh.edges[at[mesh.edges].any(axis=1)]
+def local_edge_length(mesh: Mesh, vertices: np.ndarray,
+                      edges: np.ndarray | None = None) -> np.ndarray:
+    """Shortest edge at each of ``vertices`` (R): the scale a move must stay below.
+    ``edges``: the mesh's edges at those vertices, in mesh order, if the caller has them."""
+    if edges is None:
+        at = np.zeros(len(mesh.points), bool)
+        at[vertices] = True
+        edges = mesh.edges[at[mesh.edges].any(axis=1)]
     p = mesh.points
     lengths = np.linalg.norm(p[edges[:, 1]] - p[edges[:, 0]], axis=1)
     shortest = np.full(len(mesh.points), np.inf)

@@ -216,14 +216,18 @@ class Engine(Sessions):
         state are left as they were (the caller commits an accepted attempt)."""
         sc, f = self.scene, self.film
         area_before = self.state.area_prev
+        step = self.state.step + 1
+        full = sc.health.enabled and (step % sc.health.every == 0 or plan != Plan(plan.dt))
         try:
             f.relax_plan = (plan.min_sweeps, plan.force_check)
+            # the last sweep reads back the whole film when the step will need it: the
+            # full health checks, mesh maintenance (else the SPB's neighbourhood alone)
+            f.whole_next = full or bool(sc.mesh.remesh_every and step % sc.mesh.remesh_every == 0)
             result, predicted = self._substeps(plan)
             attempt = Attempt(plan, result, f.area_norm() - area_before, predicted,
                               f.carried, f.clamped)
             if not sc.health.enabled:
                 return attempt
-            full = (self.state.step + 1) % sc.health.every == 0 or plan != Plan(plan.dt)
             attempt.health = f.health(full=full)
             check_step(attempt.health, attempt.area_change, predicted,
                        f.relax_stats.residual, sc.relax.tolerance, sc.health)
@@ -234,7 +238,7 @@ class Engine(Sessions):
             attempt.health.fail("non_finite", f"the step broke the film: {type(exc).__name__}: "
                                               f"{str(exc).splitlines()[0] if str(exc) else ''}")
         finally:
-            f.relax_plan = (1, False)
+            f.relax_plan, f.whole_next = (1, False), False
         attempt.verdict = verdict(attempt.health)
         return attempt
 

@@ -5,7 +5,11 @@ SPB held fixed (to a minimal surface), read its mesh back, measure ``cos Psi`` a
 SPB (:mod:`orchestrate.physics.contact`), the SPB velocities of the friction law, the
 dissipation rate, its health; move the SPB (carrying the nearby free vertices along) and
 keep the mesh fit (:mod:`orchestrate.physics.remesh`); keep a snapshot of itself in
-Evolver and go back to it (:meth:`Film.snapshot`, :meth:`Film.restore`). What the film
+Evolver and go back to it (:meth:`Film.snapshot`, :meth:`Film.restore`). Between the
+steps that need the whole film a sweep reads back only the SPB's neighbourhood
+(:mod:`orchestrate.run.neighbourhood`): :attr:`Film.near` is current there, and
+:attr:`Film.mesh` is the whole film, exported when asked for if the last sweep read the
+neighbourhood alone. What the film
 asks of the wall it lies on is :class:`orchestrate.physics.wall.Wall`'s, and of the
 system it belongs to (which SPB vertices move) the system's ``moving``; the counters it
 carries between steps are the run state's (``LoopState.steps_since_check``). Lengths in
@@ -27,10 +31,10 @@ from orchestrate.physics import plate_contact
 from orchestrate.physics.contact import ContactAngles, contact_angles, spb_fans
 from orchestrate.physics.health import Health, check
 from orchestrate.physics.measure import area_scale
-from orchestrate.physics.mesh import Mesh, clamp_to_mirrors, facet_angles
-from orchestrate.physics.remesh import (RemeshCounts, carry_along, local_edge_length,
-                                needs_remesh, place_new_spb_vertices)
+from orchestrate.physics.mesh import Mesh, clamp_to_mirrors
+from orchestrate.physics.remesh import RemeshCounts, carry_along, local_edge_length
 from orchestrate.physics.wall import Wall
+from orchestrate.run.neighbourhood import Neighbourhood
 from orchestrate.run.state import LoopState
 from orchestrate.scene import Scene
 from orchestrate.physics.spb import SpbChain, spb_chains
@@ -53,6 +57,7 @@ class Topology:
     flat: np.ndarray  # position of each in the chains laid end to end
     spb: np.ndarray  # mesh indices of every SPB vertex, chain after chain
     masks: list[np.ndarray]  # per chain: its movable vertices
+    step_edges: np.ndarray  # the edges at a movable vertex (the step limit)
 
     @classmethod
     def of(cls, mesh: Mesh, label: str,
@@ -65,11 +70,14 @@ class Topology:
         where = np.array([(c, i) for c, m in enumerate(masks) for i in np.flatnonzero(m)],
                          int).reshape(-1, 2)
         starts = np.cumsum([0] + [len(ch.vertices) for ch in chains])
+        movable = np.concatenate(idx) if idx else np.zeros(0, int)
+        at = np.zeros(len(mesh.points), bool)
+        at[movable] = True
         return cls(mesh.faces, chains, spb_fans(mesh, chains),
                    np.concatenate(idx) if idx else np.zeros(0, int),
                    where, starts[where[:, 0]] + where[:, 1],
                    np.concatenate([ch.vertices for ch in chains]) if chains
-                   else np.zeros(0, int), masks)
+                   else np.zeros(0, int), masks, mesh.edges[at[mesh.edges].any(axis=1)])
 
 
 @dataclass
@@ -84,8 +92,9 @@ class Snapshot:
     """A film a step started from: its positions are kept in Evolver (``save_film``),
     its mesh as Python read it. Valid while the topology is unchanged."""
 
-    mesh: Mesh
+    mesh: Mesh  # current in the neighbourhood at least (``whole``: everywhere)
     area_norm: float
+    whole: bool = True
 
 
 def all_movable(chain: SpbChain, mesh: Mesh) -> np.ndarray:
@@ -112,12 +121,16 @@ class Film:
         self.scale = area_scale(scene.symmetry.mirrors, scene.wall is not None)
         self.wall = scene.wall
         self.law = scene.friction.law if scene.friction else None
-        self.mesh: Mesh
+        self.near: Mesh  # current in the neighbourhood (everywhere when self.whole)
+        self.whole = True
+        #: the next sweep must read back the whole film (the step will need it)
+        self.whole_next = False
+        self.neighbourhood: Neighbourhood | None = None
         self.chains: list[SpbChain] = []
         self.contacts: list[ContactAngles] = []
         self.relax_stats = RelaxStats()
         self.topology: Topology | None = None
-        self._area: tuple[Mesh | None, float] = (None, math.nan)  # (mesh, its area_norm)
+        self._area = math.nan  # area_norm of the film Python last read
         self._state: tuple[Mesh | None, tuple] = (None, ())  # (mesh, its spb_state)
         #: of the last SPB move (recorded with the step, not carried): free vertices
         #: carried along, SPB moves cut short so as not to cross a mirror plane
@@ -133,24 +146,53 @@ class Film:
         return self.session.surface
 
     def area_norm(self) -> float:
-        """Area of the whole film, normalised (``area_norm`` of timeseries.csv)."""
-        if self._area[0] is not self.mesh:
-            self._area = (self.mesh, self.mesh.area() * self.scale)
-        return self._area[1]
+        """Area of the whole film, normalised (``area_norm`` of timeseries.csv): Evolver's
+        ``total_area``, read with the last export."""
+        return self._area
+
+    @property
+    def mesh(self) -> Mesh:
+        """The whole film as it is now (exported if the last sweep read only the
+        SPB's neighbourhood)."""
+        if not self.whole:
+            self.refresh()
+        return self.near
 
     # -- reading the film -----------------------------------------------------------
     def refresh(self, mesh: Mesh | None = None) -> None:
-        """Export the mesh (or take ``mesh``, just exported) and recompute SPB chains
-        and contact angles."""
-        self.mesh = mesh if mesh is not None else self.surface.export()
-        if not np.isfinite(self.mesh.points).all():
-            raise ValueError("the film has non-finite vertex coordinates")
-        if self.topology is None or self.topology.faces is not self.mesh.faces:
+        """Export the mesh (or take ``mesh``, just exported: the whole film, or its
+        neighbourhood alone) and recompute SPB chains and contact angles."""
+        s = self.surface
+        self.near = mesh if mesh is not None else s.export()
+        self.whole = s.whole if mesh is not None else True
+        self._area = s.area * self.scale
+        if self.topology is None or self.topology.faces is not self.near.faces:
             label = self.wall.label if self.wall is not None else "plate"
-            self.topology = Topology.of(self.mesh, label,
-                                        lambda chain: self.moving(chain, self.mesh))
+            self.topology = Topology.of(self.near, label,
+                                        lambda chain: self.moving(chain, self.near))
+        rows = self.near.points if self.whole else self.near.points[s.tracked.index]
+        if not np.isfinite(rows).all():
+            raise ValueError("the film has non-finite vertex coordinates")
+        if self.whole:
+            self._track()
         self.chains = self.topology.chains
-        self.contacts = contact_angles(self.mesh, self.chains, self.wall, self.topology.fans)
+        self.contacts = contact_angles(self.near, self.chains, self.wall, self.topology.fans)
+        if s.one_sided:
+            face = self.wall.offset
+            near = self.neighbourhood.off_plate  # release_plate lifts those below 1e-10
+            s.may_touch = bool((self.near.points[near, 1] - face < 1e-8).any())
+
+    def _track(self) -> None:
+        """Choose the SPB's neighbourhood on the whole film just read, unless the one
+        chosen before still holds (the same topology, nothing left out drifted)."""
+        mesh, s, reach = self.near, self.surface, self.scene.mesh.carry_length
+        old = self.neighbourhood
+        if old is not None and s.tracked is old.tracked and old.valid(mesh, margin=reach):
+            return
+        top = self.topology
+        self.neighbourhood = Neighbourhood.of(mesh, self.wall, top.spb, top.fans,
+                                              top.step_edges, reach, reach)
+        s.track(self.neighbourhood.tracked)
 
     def movable(self) -> tuple[np.ndarray, np.ndarray]:
         """Mesh indices of the SPB vertices that move (the system's ``moving``), and
@@ -160,8 +202,8 @@ class Film:
     def spb_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Positions, velocities (in v0) and shortest edges of the moving SPB vertices
         (computed once per relaxed film; the arrays are the caller's to keep)."""
-        if self._state[0] is not self.mesh:
-            self._state = (self.mesh, self._spb_state())
+        if self._state[0] is not self.near:
+            self._state = (self.near, self._spb_state())
         x, v, edge = self._state[1]
         return x.copy(), v.copy(), edge.copy()
 
@@ -173,7 +215,8 @@ class Film:
             if len(idx) else np.zeros((0, 3))
         speed = np.array([self.law.speed(c) for c in cos])
         vel = speed[:, None] * normal if len(idx) else np.zeros((0, 3))
-        return self.mesh.points[idx].copy(), vel, local_edge_length(self.mesh, idx)
+        return self.near.points[idx].copy(), vel, local_edge_length(
+            self.near, idx, self.topology.step_edges)
 
     def cos_psi_all(self) -> np.ndarray:
         """``cos Psi`` at every SPB vertex, chain after chain."""
@@ -189,13 +232,17 @@ class Film:
         return total
 
     def health(self, full: bool = True) -> Health:
-        """The geometric health checks of the current film (scene ``[health]``)."""
-        h = check(self.mesh, self.chains, self.cos_psi_all(), self.scene.health,
-                  self.wall, full=full)
+        """The geometric health checks of the current film (scene ``[health]``): with
+        ``full``, on the whole film; else on the SPB's neighbourhood, unless the last
+        sweep read the whole film (:mod:`orchestrate.run.neighbourhood`)."""
+        mesh = self.mesh if full else self.near
+        only = None if self.whole else self.surface.tracked.index
+        h = check(mesh, self.chains, self.cos_psi_all(), self.scene.health,
+                  self.wall, full=full, only=only)
         touch = self.plate_contacts()
         h.plate_contacts = touch.count
         if len(touch.away):
-            h.fail("plate_contact", plate_contact.describe(self.mesh, touch.away) +
+            h.fail("plate_contact", plate_contact.describe(mesh, touch.away) +
                    ": a new contact line there is not modelled")
         return h
 
@@ -237,15 +284,16 @@ class Film:
         """Move the moving SPB vertices to ``targets`` (within their wall), carry the
         nearby free vertices along, relax, refresh."""
         idx, _ = self.movable()
-        disp = targets - self.mesh.points[idx]
-        disp = self.wall.move(self.mesh.points[idx], disp)  # within the wall
-        self.clamped = clamp_to_mirrors(self.mesh, idx, disp)
+        m = self.near
+        disp = targets - m.points[idx]
+        disp = self.wall.move(m.points[idx], disp)  # within the wall
+        self.clamped = clamp_to_mirrors(m, idx, disp)
         all_spb = self.topology.spb
         all_disp = np.zeros((len(all_spb), 3))
         all_disp[self.topology.flat] = disp
-        carry = carry_along(self.mesh, all_spb, all_disp, self.scene.mesh.carry_length)
+        carry = carry_along(m, all_spb, all_disp, self.scene.mesh.carry_length,
+                            candidates=self.neighbourhood.free)
         self.carried = len(carry.index)
-        m = self.mesh
         self.surface.set_positions(m.ids[idx], m.points[idx] + disp, axes=self.wall.axes,
                                    defer=True)
         if len(carry.index):
@@ -261,16 +309,18 @@ class Film:
         """Keep the film as it is now (in Evolver; sent with the next batch) to come
         back to with :meth:`restore`."""
         self.surface.save()
-        return Snapshot(self.mesh, self.area_norm())
+        return Snapshot(self.near, self.area_norm(), self.whole)
 
     def restore(self, snapshot: Snapshot) -> None:
         """Put every vertex back where it was at ``snapshot`` (same topology: within a
         step); Python's view of the film is then the snapshot's."""
         mesh = snapshot.mesh
-        if len(mesh.points) != len(self.mesh.points) or (mesh.ids != self.mesh.ids).any():
+        if len(mesh.points) != len(self.near.points) or (mesh.ids != self.near.ids).any():
             raise RuntimeError("cannot undo the step: the mesh changed topology")
         self.surface.restore(mesh)
-        self.refresh(mesh)
+        self.near, self.whole, self._area = mesh, snapshot.whole, snapshot.area_norm
+        self.chains = self.topology.chains
+        self.contacts = contact_angles(mesh, self.chains, self.wall, self.topology.fans)
 
     def relax(self, force_check: bool = False, min_sweeps: int = 1,
               counts_as_step: bool = True, first: str | None = None) -> RelaxStats:
@@ -283,6 +333,8 @@ class Film:
         r, state = self.scene.relax, self.state
         state.steps_since_check += int(counts_as_step)
         check = force_check or state.steps_since_check >= r.check_every
+        # the neighbourhood alone, unless the step needs the whole film (a check does)
+        self.surface.near_next = not (check or self.whole_next)
         sweeps = indefinite = 0
         for _ in range(min_sweeps - 1):
             indefinite += self.surface.relax_sweep(first or r.method, r.g_steps)
@@ -310,13 +362,13 @@ class Film:
 
     def plate_contacts(self) -> plate_contact.Contacts:
         """The free vertices in contact with a one-sided wall's face (the plate), by
-        where they are (none without one)."""
+        where they are (none without one): all of them lie in the SPB's neighbourhood."""
         if self.wall is None or not self.wall.one_sided:
-            return plate_contact.classify(self.mesh, [], np.zeros(0, int), 0.0, 0.0)
-        half = self.wall.offset
-        return plate_contact.classify(self.mesh, self.chains,
-                                      plate_contact.on_face(self.mesh, half),
-                                      self.scene.stop.pinch_radius, half)
+            return plate_contact.classify(self.near, [], np.zeros(0, int), 0.0, 0.0)
+        half, m = self.wall.offset, self.near
+        off = self.neighbourhood.off_plate
+        on = off[m.points[off, 1] - half <= plate_contact.ON_FACE]
+        return plate_contact.classify(m, self.chains, on, self.scene.stop.pinch_radius, half)
 
     def _change(self, before_pts: np.ndarray, before_cos: np.ndarray) -> float:
         if before_pts.shape != self.mesh.points.shape:
@@ -332,60 +384,7 @@ class Film:
 
     def remesh(self, near_spb: bool = True, stages: int = 1, scale: float = 1.0,
                spb_free: bool = False) -> RemeshCounts:
-        """Mesh maintenance (see :mod:`orchestrate.physics.remesh`), then relax.
+        """Mesh maintenance, then relax (:func:`orchestrate.run.maintenance.remesh`)."""
+        from orchestrate.run.maintenance import remesh
 
-        ``near_spb``: refine near the plate to ``mesh.spb_edge_max``. The loop turns it
-        off after the pinch, and deletes edges up to ``mesh.post_pinch_edge_min``: the
-        film lying flat on the plate at the SPB end would otherwise gather small
-        facets that the advancing end folds over.
-
-        ``scale``: multiplies every edge bound (the start refines to the run's bounds
-        divided by ``1 + stretch``, so that the stretched mesh already meets them);
-        ``spb_free``: leave the SPB free to slide afterwards (the relaxed start), and
-        relax with it free.
-
-        Equiangulation and vertex averaging run only when edges were refined or deleted
-        or a facet angle is below ``mesh.smooth_angle_deg``: smoothing a good mesh
-        would move vertices for nothing, and a film at rest would never settle.
-
-        ``stages`` > 1 deletes short edges in that many passes of growing length (the
-        shortest first), for a mesh where many edges are short at once: the first
-        remesh after the pinch, whose larger ``edge_min`` removes a quarter to a half of
-        the vertices, once tangled Evolver's surface (``RemeshBroke``; the loop then
-        restarts Evolver on the film before and remeshes in stages).
-        """
-        s, m = self.surface, self.scene.mesh
-        on_wall = self.wall is not None  # the film has an SPB on its wall
-        old_spb = {int(self.mesh.ids[i]) for ch in self.chains for i in ch.vertices}
-        band = self.wall.band_top(m.spb_band) if on_wall else None
-        near_y = band if band is not None else -1e30
-        near_edge = scale * ((m.spb_edge_max or m.edge_max) if near_spb else m.edge_max)
-        edge_min = scale * (m.edge_min if near_spb else max(m.edge_min, m.post_pinch_edge_min))
-        edge_max = scale * m.edge_max
-        refined = deleted = 0
-        # Evolver's pass over every edge (its needle test is interpreted) costs more than
-        # a sweep; when no edge is within reach of a bound it would change nothing
-        if needs_remesh(self.mesh, edge_min, edge_max, m.needle, near_edge, near_y):
-            if on_wall:
-                s.fix_plate(False)  # so that short SPB edges merge too
-            for k in range(1, stages):  # deletions only, from the shortest
-                _, gone = s.remesh_edges(edge_min * k / stages, 1e30, 0.0, 1e30)
-                deleted += gone
-            added, gone = s.remesh_edges(edge_min, edge_max, m.needle, near_edge, near_y)
-            refined, deleted = added, deleted + gone
-            if on_wall:
-                s.fix_plate(not spb_free)
-                if refined:
-                    self.refresh()
-                    idx, where = place_new_spb_vertices(self.mesh, self.chains, old_spb)
-                    if len(idx):
-                        s.set_positions(self.mesh.ids[idx], self.wall.project(where),
-                                        axes=self.wall.axes)
-        swapped = averaged = 0
-        if refined or deleted or facet_angles(self.mesh).min() < m.smooth_angle_deg:
-            swapped, averaged = s.smooth(average=True)
-        if refined or deleted or swapped or averaged:
-            sweeps = self.relax_stats.iterations
-            self.relax(counts_as_step=False)
-            self.relax_stats.iterations += sweeps
-        return RemeshCounts(refined, deleted, swapped, averaged)
+        return remesh(self, near_spb, stages, scale, spb_free)

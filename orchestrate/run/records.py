@@ -77,7 +77,7 @@ class Records:
                "dt": (result.dt if result else 0.0) * self.unit}
         row.update(self.system.row(film, state, attempt))
         row.update({
-            "vertices": len(f.mesh.points), "facets": len(f.mesh.faces),
+            "vertices": len(f.near.points), "facets": len(f.near.faces),
             "relax_iterations": f.relax_stats.iterations,
             "relax_residual": f.relax_stats.residual,
             "refined": counts.refined, "deleted": counts.deleted, "swapped": counts.swapped,

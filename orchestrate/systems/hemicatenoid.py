@@ -146,7 +146,7 @@ class Collapse(CatenoidFilm):
 
     def row(self, film: Film, state: LoopState, attempt: Attempt | None) -> dict:
         f, s, cs, sc = film, state, state.system, self.scene
-        mesh = f.mesh
+        mesh = f.near  # the SPB: read back every step
         neck = measure.neck_radius(mesh, f.chains) if cs.phase == "collapse" else math.nan
         speed = (neck - cs.prev_neck) / (s.tau - s.prev_tau) \
             if math.isfinite(cs.prev_neck) and s.tau > s.prev_tau else math.nan
@@ -168,7 +168,7 @@ class Collapse(CatenoidFilm):
         s, unit, since = state, self.scene.time_unit, self.since_pinch(state)
         rows = []
         for c, ca in enumerate(film.contacts):
-            p = film.mesh.points[ca.chain.vertices]
+            p = film.near.points[ca.chain.vertices]
             rows += [{"step": s.step, "t": s.tau * unit, "t_minus_tp": since, "chain": c,
                       "z": float(z), "zeta": float(abs(x)), "cos_psi": float(cp)}
                      for (x, _, z), cp in zip(p, ca.cos_psi)]

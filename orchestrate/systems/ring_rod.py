@@ -83,10 +83,10 @@ class Climb(RingRodFilm):
     def row(self, film: Film, state: LoopState, attempt: Attempt | None) -> dict:
         """The SPB's heights on the rod (:data:`analysis.runformat.ROD_TIMESERIES_COLUMNS`)."""
         s, cs = state, state.system
-        heights = measure.spb_heights(film.mesh, film.chains)
+        heights = measure.spb_heights(film.near, film.chains)  # the SPB: read every step
         speed = (heights[2] - cs.prev_s) / (s.tau - s.prev_tau) \
             if math.isfinite(cs.prev_s) and s.tau > s.prev_tau else math.nan
-        cmin, cmax = measure.cos_psi_range(film.contacts, film.mesh)
+        cmin, cmax = measure.cos_psi_range(film.contacts, film.near)
         return {"s_min": heights[0], "s_max": heights[1], "s_mean": heights[2],
                 "speed": speed, "cos_psi_min": cmin, "cos_psi_max": cmax,
                 "area_norm": film.area_norm()}
@@ -97,7 +97,7 @@ class Climb(RingRodFilm):
         return [{"step": s.step, "t": s.tau * unit, "chain": c, "x": float(x), "y": float(y),
                  "z": float(z), "cos_psi": float(cp)}
                 for c, ca in enumerate(film.contacts)
-                for (x, y, z), cp in zip(film.mesh.points[ca.chain.vertices], ca.cos_psi)]
+                for (x, y, z), cp in zip(film.near.points[ca.chain.vertices], ca.cos_psi)]
 
     def progress(self, state: LoopState, row: dict) -> tuple[float, float]:
         return row["s_mean"], self.scene.stop.t_max - state.tau

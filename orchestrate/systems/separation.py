@@ -63,8 +63,8 @@ class Separation:
 
     def ribbon_cut(self, film: Film, state: LoopState) -> Event | None:
         """After the pinch: a ribbon cut where the rule asks for one (at most one per
-        step)."""
-        mesh = film.mesh
+        step). Its test reads the SPB alone (``film.near``); a cut, the whole film."""
+        mesh = film.near
         for ch in film.chains:
             if ch.mirror_end != "mirror_x":
                 continue
