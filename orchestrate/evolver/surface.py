@@ -153,6 +153,7 @@ class Surface:
         fix or unfix)."""
         self._topology = None
         self.tracked = None  # its ids may be gone
+        self.may_touch = True  # averaging, say, may have put a vertex on the face
 
     def track(self, tracked: Tracked) -> None:
         """Make ``tracked`` the vertices of ``export_near`` (sent with the next batch)."""
@@ -263,6 +264,7 @@ class Surface:
             cmd = _one_line(cmd, self._export_command(near=self.near_next))
         out = self._run(cmd, allow=(INDEFINITE, OFF_CONSTRAINT))
         self.sweeps += 1
+        self.may_touch = True  # until the film has seen the export (or for good without)
         return "WARNING 1825" in out, out
 
     def factorisation(self, name: str) -> None:

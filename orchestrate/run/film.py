@@ -175,12 +175,16 @@ class Film:
             raise ValueError("the film has non-finite vertex coordinates")
         if self.whole:
             self._track()
+        self._measure()
+
+    def _measure(self) -> None:
+        """Contact angles of the film Python holds, and whether it may touch the plate."""
         self.chains = self.topology.chains
         self.contacts = contact_angles(self.near, self.chains, self.wall, self.topology.fans)
-        if s.one_sided:
+        if self.surface.one_sided:
             face = self.wall.offset
             near = self.neighbourhood.off_plate  # release_plate lifts those below 1e-10
-            s.may_touch = bool((self.near.points[near, 1] - face < 1e-8).any())
+            self.surface.may_touch = bool((self.near.points[near, 1] - face < 1e-8).any())
 
     def _track(self) -> None:
         """Choose the SPB's neighbourhood on the whole film just read, unless the one
@@ -319,8 +323,7 @@ class Film:
             raise RuntimeError("cannot undo the step: the mesh changed topology")
         self.surface.restore(mesh)
         self.near, self.whole, self._area = mesh, snapshot.whole, snapshot.area_norm
-        self.chains = self.topology.chains
-        self.contacts = contact_angles(mesh, self.chains, self.wall, self.topology.fans)
+        self._measure()
 
     def relax(self, force_check: bool = False, min_sweeps: int = 1,
               counts_as_step: bool = True, first: str | None = None) -> RelaxStats:
