@@ -96,19 +96,16 @@ def pack_statements(statements: Iterable[str], width: int = MAX_LINE - 10) -> st
 
     Each statement must itself be shorter than ``width`` (ValueError otherwise).
     """
-    lines: list[str] = []
-    current = ""
+    lines, current, used = [], [], -1  # used: the length of ";".join(current)
     for s in statements:
         if len(s) >= width:
             raise ValueError(f"Evolver statement of {len(s)} chars is too long: {s[:60]}...")
-        if current and len(current) + 1 + len(s) > width:
-            lines.append(current)
-            current = s
-        else:
-            current = f"{current};{s}" if current else s
-    if current:
-        lines.append(current)
-    return "\n".join(lines)
+        if current and used + 1 + len(s) > width:
+            lines.append(";".join(current))
+            current, used = [], -1
+        current.append(s)
+        used += 1 + len(s)
+    return "\n".join(lines + ([";".join(current)] if current else []))
 
 
 class Evolver:

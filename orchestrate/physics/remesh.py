@@ -135,9 +135,12 @@ def place_new_spb_vertices(mesh: Mesh, chains: list, old_ids: set[int]) -> tuple
     Refining an SPB edge puts the new vertex at the chord's midpoint, a distance
     ``h^2 kappa / 8`` inside the curve, which shows as a kink in ``Psi``. The midpoint
     of the cubic through the four surrounding old vertices (chord-length parameter;
-    ``(-P0 + 9 P1 + 9 P2 - P3) / 16`` for equal spacing) is on the curve to ``O(h^4)``;
-    next to a chain end the quadratic through three old vertices is used (``O(h^3)``).
-    Returns (mesh indices, positions) of the vertices to move.
+    ``(-P0 + 9 P1 + 9 P2 - P3) / 16`` for equal spacing) is on the curve to ``O(h^4)``.
+    At a chain end on a mirror the curve goes on in its mirror image, whose vertex is
+    the fourth; next to an end on a ring the quadratic through three old vertices is
+    used (``O(h^3)``). (Next to the neck's mirror end the quadratic put the new vertex
+    3e-4 R off the curve at edge 0.015 R, and ``cos Psi`` there 0.02 off its
+    neighbours'.) Returns (mesh indices, positions) of the vertices to move.
     """
     moves_i, moves_p = [], []
     for ch in chains:
@@ -150,6 +153,10 @@ def place_new_spb_vertices(mesh: Mesh, chains: list, old_ids: set[int]) -> tuple
             p1, p2 = p[k - 1], p[k + 1]
             p0 = _neighbour(p, k - 2, new)
             p3 = _neighbour(p, k + 2, new)
+            if p0 is None and k == 1 and ch.mirror_start:
+                p0 = _mirrored(p[2] if not new[2] else None, ch.mirror_start)
+            if p3 is None and k == len(v) - 2 and ch.mirror_end:
+                p3 = _mirrored(p[-3] if not new[-3] else None, ch.mirror_end)
             nodes = [q for q in (p0, p1, p2, p3) if q is not None]
             if len(nodes) < 3:
                 continue
@@ -170,6 +177,14 @@ def _midway(nodes: np.ndarray, j: int) -> np.ndarray:
         w = np.prod([(at - s[m]) / (s[i] - s[m]) for m in range(len(nodes)) if m != i])
         out += w * nodes[i]
     return out
+
+
+def _mirrored(q: np.ndarray | None, mirror: str) -> np.ndarray | None:
+    """``q`` reflected in the mirror plane ``mirror`` (through the origin)."""
+    if q is None:
+        return None
+    m = np.array(MIRROR_NORMALS[mirror], float)
+    return q - 2.0 * (q @ m) * m
 
 
 def _neighbour(p: np.ndarray, k: int, new: np.ndarray) -> np.ndarray | None:

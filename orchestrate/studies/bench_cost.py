@@ -22,7 +22,12 @@ steps alone, after the start (relaxation, stretch, first checkpoint). Per level:
 * ``evolver_rss_mb``, ``python_rss_mb``: peak resident memory.
 
 The log-log slope of CPU per step (and of ``sweep_s``) against vertices over the levels
-above 1000 vertices is the growth exponent. With ``--scenes`` the three timed scenes
+above 1000 vertices is the growth exponent. Python's CPU per step is split into a fixed
+part and a part per vertex by a straight-line fit over the levels
+(``python_fixed_s + python_per_vertex_s * vertices``), and one sweep's cost by a power
+law over them (``sweep_s = c N^k``), which gives each timed scene the floor summed over
+its steps at each step's vertex count (``floor_sum_s``), beside the floor of one sweep
+at the scene's median vertex count for every step (``floor_median_s``). With ``--scenes`` the three timed scenes
 run whole: the default scene, the n = 1/2 scene, the published scheme
 (``hemicatenoid_n23_s5_paper``). Writes ``cost.csv`` (levels), ``cost.json`` (levels,
 scenes, targets), ``cost.md`` (the targets, met or not) and ``cost.png``/``.pdf``.
@@ -65,6 +70,10 @@ EDGES = (0.08, 0.056, 0.04, 0.028, 0.02, 0.014, 0.01, 0.0085)
 SCENES = {"hemicatenoid_n23_s5": 12.0, "hemicatenoid_n12_s5": 15.0,
           "hemicatenoid_n23_s5_paper": 60.0}
 OUTSIDE_TARGET, FLOOR_TARGET = 0.05, 1.5
+#: the issue's targets: outside Evolver at most 10% at ~300 vertices, 5% from the
+#: standard level (edge 0.056, ~600 vertices) on; Python at most 0.3 ms a step there,
+#: at most twice that at ~20 000 vertices; a scene at most 1.5x its summed floor
+COARSE_OUTSIDE_TARGET, STANDARD_VERTICES, PYTHON_TARGET_S = 0.10, 550.0, 3e-4
 
 
 def _python_cpu() -> float:
@@ -175,7 +184,12 @@ def run_scene(name: str, workdir: Path) -> dict:
                     "--out", str(out), "--quiet", "--force"], check=True, cwd=ROOT,
                    preexec_fn=die_with_parent)
     s = json.loads((out / fmt.SUMMARY).read_text())
+    ts = _read_csv(out / fmt.TIMESERIES)
+    ts = ts[ts["step"] > 0]
+    per_eval = 2 if s["integrator"] in ("heun", "adaptive") else 1
     return {"scene": name, "target_wall_s": SCENES[name], "steps": s["steps"],
+            "step_vertices": ts["vertices"].tolist(),
+            "step_relaxations": (per_eval + 2 * ts["rejected"]).tolist(),
             "sweeps": s.get("sweeps"), "wall_s": s["wall_s"], "cpu_s": s["cpu_s"],
             "evolver_cpu_s": s["evolver_cpu_s"], "python_cpu_s": s["python_cpu_s"],
             "t_pinch": s["t_pinch"], "status": s["status"],
@@ -190,11 +204,57 @@ def _slope(rows: list[dict], key: str, above: float = 1000.0) -> float:
                             np.log([r[key] for r in use]), 1)[0])
 
 
+def python_split(rows: list[dict]) -> tuple[float, float]:
+    """Python's CPU per step as ``fixed + per_vertex * vertices``: the least-squares
+    line over the levels (seconds, seconds per vertex)."""
+    if len(rows) < 2:
+        return math.nan, math.nan
+    slope, fixed = np.polyfit([r["vertices"] for r in rows],
+                              [r["python_per_step_s"] for r in rows], 1)
+    return float(fixed), float(slope)
+
+
+def sweep_law(rows: list[dict]) -> tuple[float, float]:
+    """One sweep's Evolver CPU as ``c N^k`` over the levels: (c, k)."""
+    if len(rows) < 2:
+        return math.nan, math.nan
+    k, logc = np.polyfit(np.log([r["vertices"] for r in rows]),
+                         np.log([r["sweep_s"] for r in rows]), 1)
+    return float(math.exp(logc)), float(k)
+
+
+def scene_floors(scene: dict, law: tuple[float, float]) -> dict:
+    """The floor of a whole run: one sweep per relaxation at each step's vertex count
+    (summed), and at the run's median vertex count for every step."""
+    c, k = law
+    n = np.array(scene.pop("step_vertices"), float)
+    rel = np.array(scene.pop("step_relaxations"), float)
+    total = float(np.sum(rel * c * n ** k)) if n.size else math.nan
+    median = float(np.sum(rel) * c * np.median(n) ** k) if n.size else math.nan
+    return {"floor_sum_s": total, "floor_median_s": median, "median_vertices":
+            float(np.median(n)) if n.size else math.nan,
+            "cpu_over_floor": scene["cpu_s"] / total if total > 0 else math.nan}
+
+
 def targets(rows: list[dict], scenes: list[dict]) -> list[dict]:
     """The issue's targets, each with its measured value and whether it is met."""
-    out = [{"target": "outside Evolver <= 5% of wall time at every level (CPU estimate)",
-            "value": max(r["outside_evolver_share_cpu"] for r in rows),
-            "met": all(r["outside_evolver_share_cpu"] <= OUTSIDE_TARGET for r in rows)},
+    coarse = min(rows, key=lambda r: r["vertices"])
+    fine = [r for r in rows if r["vertices"] >= STANDARD_VERTICES] or rows
+    standard = min(fine, key=lambda r: r["vertices"])
+    top = max(rows, key=lambda r: r["vertices"])
+    out = [{"target": "outside Evolver <= 5% of CPU from the standard level on",
+            "value": max(r["outside_evolver_share_cpu"] for r in fine),
+            "met": all(r["outside_evolver_share_cpu"] <= OUTSIDE_TARGET for r in fine)},
+           {"target": f"outside Evolver <= 10% of CPU at {coarse['vertices']:.0f} vertices",
+            "value": coarse["outside_evolver_share_cpu"],
+            "met": coarse["outside_evolver_share_cpu"] <= COARSE_OUTSIDE_TARGET},
+           {"target": f"Python per step <= 0.3 ms at {standard['vertices']:.0f} vertices (s)",
+            "value": standard["python_per_step_s"],
+            "met": standard["python_per_step_s"] <= PYTHON_TARGET_S},
+           {"target": f"Python per step at {top['vertices']:.0f} vertices <= 2x at "
+                      f"{standard['vertices']:.0f} (ratio)",
+            "value": top["python_per_step_s"] / standard["python_per_step_s"],
+            "met": top["python_per_step_s"] <= 2 * standard["python_per_step_s"]},
            {"target": "Evolver per step <= 1.5 x floor at every level",
             "value": max(r["evolver_over_floor"] for r in rows),
             "met": all(r["evolver_over_floor"] <= FLOOR_TARGET for r in rows)}]
@@ -203,7 +263,10 @@ def targets(rows: list[dict], scenes: list[dict]) -> list[dict]:
         # two processes take turns), plus the pipe's latency
         out.append({"target": f"{s['scene']} in <= {s['target_wall_s']:g} s (CPU seconds)",
                     "value": s["cpu_s"], "met": s["cpu_s"] <= s["target_wall_s"]})
-    top = max(rows, key=lambda r: r["vertices"])
+        if s["scene"] == "hemicatenoid_n23_s5":
+            out.append({"target": "hemicatenoid_n23_s5 CPU <= 1.5 x its floor summed over "
+                                  "its steps (ratio)", "value": s["cpu_over_floor"],
+                        "met": s["cpu_over_floor"] <= FLOOR_TARGET})
     out.append({"target": "cost growth to ~20 000 vertices: CPU per step exponent",
                 "value": _slope(rows, "cpu_per_step_s"), "met": None,
                 "note": f"{top['vertices']:.0f} vertices: {1e3 * top['cpu_per_step_s']:.0f} ms "
@@ -249,6 +312,10 @@ def main(argv: list[str] | None = None) -> int:
                 scenes.append(run_scene(name, Path(tmp)))
                 log.info("%s: %.1f CPU s (%.1f wall s here)", name, scenes[-1]["cpu_s"],
                          scenes[-1]["wall_s"])
+    law = sweep_law(rows)
+    for s in scenes:
+        s.update(scene_floors(s, law))
+    fixed, per_vertex = python_split(rows)
     fmt.make_output_dir(args.out)
     cols = list(rows[0])
     write_atomic(args.out / "cost.csv", ",".join(cols) + "\n" + "".join(
@@ -256,15 +323,18 @@ def main(argv: list[str] | None = None) -> int:
     goals = targets(rows, scenes)
     write_json(args.out / "cost.json", {
         "cpu_per_step_exponent": _slope(rows, "cpu_per_step_s"),
-        "sweep_exponent": _slope(rows, "sweep_s"), "levels": rows, "scenes": scenes,
+        "sweep_exponent": _slope(rows, "sweep_s"), "sweep_law": {"c": law[0], "k": law[1]},
+        "python_fixed_s": fixed, "python_per_vertex_s": per_vertex,
+        "levels": rows, "scenes": scenes,
         "targets": goals, "note": "CPU seconds; wall columns need a quiet machine"})
-    write_atomic(args.out / "cost.md", _markdown(rows, scenes, goals))
+    write_atomic(args.out / "cost.md", _markdown(rows, scenes, goals, (fixed, per_vertex)))
     _plot(rows, args.out / "cost.png")
     print((args.out / "cost.md").read_text())
     return 0
 
 
-def _markdown(rows: list[dict], scenes: list[dict], goals: list[dict]) -> str:
+def _markdown(rows: list[dict], scenes: list[dict], goals: list[dict],
+              split: tuple[float, float]) -> str:
     lines = ["| vertices | sweeps/step | relaxations/step | one sweep | floor/step | "
              "Evolver/step | x floor | Python/step | pipe/step | outside Evolver (CPU; wall) "
              "| Evolver MB |", "|" + "---|" * 11]
@@ -275,12 +345,17 @@ def _markdown(rows: list[dict], scenes: list[dict], goals: list[dict]) -> str:
                      f"{r['evolver_over_floor']:.2f} | {1e3 * r['python_per_step_s']:.2f} ms | "
                      f"{1e3 * r['pipe_per_step_s']:.2f} ms | {100 * r['outside_evolver_share_cpu']:.0f}%; "
                      f"{100 * r['outside_evolver_share']:.0f}% | {r['evolver_rss_mb']:.0f} |")
+    lines += ["", f"Python per step: {1e3 * split[0]:.2f} ms fixed + {1e6 * split[1]:.3f} us "
+              "per vertex (straight line over the levels)."]
     if scenes:
-        lines += ["", "| scene | steps | sweeps | CPU s (Evolver + Python) | wall s here | target |",
-                  "|---|---|---|---|---|---|"]
+        lines += ["", "| scene | steps | sweeps | CPU s (Evolver + Python) | floor summed | "
+                  "x floor | floor at median N | wall s here | target |",
+                  "|---|---|---|---|---|---|---|---|---|"]
         for s in scenes:
             lines.append(f"| {s['scene']} | {s['steps']} | {s['sweeps']} | {s['cpu_s']:.1f} "
                          f"({s['evolver_cpu_s']:.1f} + {s['python_cpu_s']:.1f}) | "
+                         f"{s['floor_sum_s']:.1f} s | {s['cpu_over_floor']:.2f} | "
+                         f"{s['floor_median_s']:.1f} s ({s['median_vertices']:.0f} v) | "
                          f"{s['wall_s']:.1f} | {s['target_wall_s']:g} s |")
     lines += ["", "| target | measured | met |", "|---|---|---|"]
     for g in goals:

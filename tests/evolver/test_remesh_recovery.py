@@ -42,7 +42,7 @@ def test_a_remesh_that_breaks_evolver_restarts_it_on_the_film_before(tmp_path, m
 
     monkeypatch.setattr(Engine, "prepare", prepare)
     monkeypatch.setattr(surface.Surface, "remesh_edges", breaks_once)
-    monkeypatch.setattr("orchestrate.run.film.needs_remesh", lambda *a, **k: True)
+    monkeypatch.setattr("orchestrate.run.maintenance.needs_remesh", lambda *a, **k: True)
     with RunDir(tmp_path / "run") as rd:
         result = Engine(system_for(scene), rd).run()
     assert result["status"] == "stopped at max_steps = 12"
@@ -64,7 +64,7 @@ def test_a_start_that_fails_stops_evolver_and_says_why(tmp_path, monkeypatch):
                                   "configuration around deleted edge 1")
 
     monkeypatch.setattr(surface.Surface, "remesh_edges", broken)
-    monkeypatch.setattr("orchestrate.run.film.needs_remesh", lambda *a, **k: True)
+    monkeypatch.setattr("orchestrate.run.maintenance.needs_remesh", lambda *a, **k: True)
     with RunDir(tmp_path / "run") as rd:
         with pytest.raises(surface.RemeshBroke):
             Engine(system_for(scene), rd).run()
