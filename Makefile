@@ -26,7 +26,7 @@ TABLE1 := hemicatenoid_n12_s5 hemicatenoid_n23_s5 hemicatenoid_n1_s5 hemicatenoi
 
 .PHONY: help setup venv evolver demo test test-fast physics stress check render run \
         figures figures-quick fig5 fig6 fig7 fig8 table1 movie rod-figure stl gallery gallery-all \
-        critical bench-relax bench-cost bench-naive accuracy separation bench rod-convergence \
+        critical bench-relax bench-cost bench-peer psi-remesh bench-naive accuracy separation bench rod-convergence \
         sweep fit vtk clean clobber need-%
 
 help: ## list the targets
@@ -184,15 +184,23 @@ bench-relax: runs/bench/relax.csv ## relaxation strategies: CPU seconds against 
 runs/bench/relax.csv: $(CODE) | setup
 	$(PY) -m orchestrate.studies.bench_relax --out $(@D)
 
-bench-cost: runs/bench/cost.csv ## CPU per step against vertex count, share of time outside Evolver (~6 min, alone on the machine)
+bench-cost: runs/bench/cost.csv ## CPU per step against vertex count, the floor, Python's fixed and per-vertex parts, the scenes (~15 CPU min)
 runs/bench/cost.csv: $(CODE) | setup
 	$(PY) -m orchestrate.studies.bench_cost --out $(@D)
+
+bench-peer: runs/bench/peer.json ## the project's paper step against the same step written by hand in Evolver, and the pipe's cost (~2 CPU min)
+runs/bench/peer.json: $(CODE) orchestrate/studies/peer_euler.cmd | setup
+	$(PY) -m orchestrate.studies.bench_peer --out $(@D)
+
+psi-remesh: runs/psi_remesh/psi_remesh.json ## how far a remesh moves cos Psi before the pinch, against the mesh's own error (~1 CPU min)
+runs/psi_remesh/psi_remesh.json: $(CODE) | setup
+	$(PY) -m orchestrate.studies.psi_remesh --out $(@D)
 
 bench-naive: runs/bench/naive_vs_standard.json ## standard preset against a naive gradient-step loop (~14 min)
 runs/bench/naive_vs_standard.json: $(CODE) | setup
 	$(PY) -m orchestrate.studies.bench_naive --out $(@D)
 
-bench: bench-relax bench-cost bench-naive ## every benchmark
+bench: bench-relax bench-cost bench-peer bench-naive ## every benchmark
 
 rod-convergence: runs/rod_convergence/convergence.md ## the rod's climb against the exact ODE at three meshes, n = 1/2, 2/3, 1 (~2.5 CPU min)
 runs/rod_convergence/convergence.md: $(CODE) runs/rod_n12.toml runs/rod_n23.toml runs/rod_n1.toml | setup
