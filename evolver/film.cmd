@@ -42,6 +42,11 @@
 //                           count, then the tail and head vertex ids of every edge, in
 //                           Evolver's order (a checkpoint writes its edges in that order,
 //                           so that the restarted Evolver sums its sweeps as this one)
+//   check_mark              keep every vertex's position in the vertex attributes
+//                           chk_x, chk_y, chk_z (before a sweep of a convergence check)
+//   check_moved             print "@MOVED <largest distance of a vertex from its
+//                           check_mark position> <mean edge length>": the convergence
+//                           check's measure of a sweep, over the whole film, in Evolver
 //   save_film               keep every vertex's position (x, y, z, and p1 on a ring) in
 //                           the vertex attributes snap_x, snap_y, snap_z, snap_p: the
 //                           snapshot a step starts from (cheap: about 0.05 us a vertex)
@@ -129,6 +134,17 @@ export_near := {
 export_edges := {
   binary_printf "%lf", edge_count;
   foreach edge ee do binary_printf "%lf%lf", ee.vertex[1].id, ee.vertex[2].id
+}
+
+define vertex attribute chk_x real
+define vertex attribute chk_y real
+define vertex attribute chk_z real
+
+check_mark := { set vertex chk_x x; set vertex chk_y y; set vertex chk_z z }
+
+check_moved := {
+  printf "@MOVED %.17g %.17g\n", sqrt(max(vertex, (x - chk_x)^2 + (y - chk_y)^2 + (z - chk_z)^2)),
+    avg(edge, length)
 }
 
 define vertex attribute snap_x real

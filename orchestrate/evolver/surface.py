@@ -19,6 +19,7 @@ area with it (Evolver's ``total_area``, printed to 17 digits: exact).
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import shutil
@@ -87,14 +88,11 @@ class Surface:
         self._pending: list[str] = []  # deferred move statements, sent with the next batch
         self._topology: Mesh | None = None  # the last whole export, while still valid
         self._mode = "whole"  # of the pending export: "whole", "positions" or "near"
-        #: the vertices export_near writes (None until set for this topology), and
-        #: whether the next sweep's export may be theirs alone (the film's choice)
-        self.tracked: Tracked | None = None
-        self.near_next = False
-        #: whether a free vertex may lie on the plate face (the film's view after its
-        #: last export): release_plate is a no-op otherwise and is not sent
-        self.may_touch = True
+        self.tracked: Tracked | None = None  # export_near's vertices, for this topology
+        self.near_next = False  # the next sweep's export may be theirs alone
+        self.may_touch = True  # a vertex may lie on the plate face (else no release_plate)
         self.area = float("nan")  # total_area (R^2) with the last export
+        self.moved = (math.inf, 1.0)  # measured sweep: largest vertex move, mean edge (R)
         self._pinned = False  # the last sweep held some plate contacts fixed
         self._last: Mesh | None = None  # the last export, whole or positions only
         self._face: float | None = None  # the plate face's height thick/2 (R)
@@ -129,14 +127,12 @@ class Surface:
         """Send deferred moves and ``commands`` as one batch.
 
         The moves go in a command file: ``autorecalc off``, the move statements joined
-        into lines of at most :data:`MOVE_LINE` characters, ``autorecalc on``. (Evolver
-        reads a file line in chunks too, and loses the newline of a line whose length is
-        1195 + 997 k characters, k = 0, 1, ...; shorter lines are read whole, and few
-        lines cost little: each line is one command.) Evolver would otherwise recalculate the whole
-        surface after each move, O(N) each, which made a step's moves cost ~8x its
-        Newton sweep; one recalculation after all of them gives the same film (the
-        moves are in x and z; the constraint planes are y = t/2, x = 0, z = 0, and
-        projections onto them commute with these moves).
+        into lines of at most :data:`MOVE_LINE` characters (Evolver loses the newline of
+        a file line 1195 + 997 k characters long; each line is one command), ``autorecalc
+        on``. Evolver would otherwise recalculate the surface after each move, which made
+        a step's moves cost ~8x its sweep; one recalculation after all of them gives the
+        same film (the moves are in x and z, and the projections onto the constraint
+        planes y = t/2, x = 0, z = 0 commute with them).
         """
         what = ""
         if self._pending:
@@ -238,14 +234,18 @@ class Surface:
         """
         return self._sweep(method, g_steps, export=False, pin=pin)[0]
 
-    def relax_and_export(self, method: str, g_steps: int = 20,
-                         pin: bool = False) -> tuple[bool, Mesh]:
-        """Deferred moves, one sweep and the export in a single batch (one round trip)."""
-        indefinite, out = self._sweep(method, g_steps, export=True, pin=pin)
+    def relax_and_export(self, method: str, g_steps: int = 20, pin: bool = False,
+                         measure: bool = False) -> tuple[bool, Mesh]:
+        """Deferred moves, one sweep and the export in a single batch (one round trip).
+        ``measure``: also how far the sweep moved the film (:attr:`moved`)."""
+        self._pending += ["check_mark"] if measure else []
+        indefinite, out = self._sweep(method, g_steps, export=True, pin=pin, measure=measure)
+        m = re.search(r"@MOVED ([-+.\deEinfa]+) ([-+.\deEinfa]+)", out) if measure else None
+        self.moved = (float(m.group(1)), float(m.group(2))) if m else (math.inf, 1.0)
         return indefinite, self._read_export(out)
 
-    def _sweep(self, method: str, g_steps: int, export: bool,
-               pin: bool = False) -> tuple[bool, str]:
+    def _sweep(self, method: str, g_steps: int, export: bool, pin: bool = False,
+               measure: bool = False) -> tuple[bool, str]:
         want_conj = method == "cg"
         if want_conj != self._conj:
             self._pending.append("conj_grad on" if want_conj else "conj_grad off")
@@ -262,6 +262,8 @@ class Surface:
             self._pinned = pinning
         if export:
             cmd = _one_line(cmd, self._export_command(near=self.near_next))
+        if measure:
+            cmd = _one_line(cmd, "check_moved")
         out = self._run(cmd, allow=(INDEFINITE, OFF_CONSTRAINT))
         self.sweeps += 1
         self.may_touch = True  # until the film has seen the export (or for good without)
@@ -318,9 +320,8 @@ class Surface:
             self._run(pack_statements(stmts) + "\nrecalc")
 
     def release_plate(self) -> None:
-        """Free the vertices lying on the plate face (``release_plate`` of the datafile):
-        unfix those a convergence check pinned, lift them 1e-9 R off the face. The sweeps
-        do this themselves; this is for a caller that wants it alone."""
+        """Free the vertices on the plate face (the datafile's ``release_plate``: unfix
+        those a check pinned, lift them 1e-9 R off the face); the sweeps do it themselves."""
         self._changed_topology()  # the fixed flags change
         self._pinned = False
         self._run("release_plate")

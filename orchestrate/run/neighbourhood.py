@@ -10,12 +10,20 @@ one within ``carry_length`` of an SPB vertex, so within ``carry_length`` of the 
 (:mod:`orchestrate.evolver.tracked`) then reads them alone.
 
 The whole film is exported again whenever a step needs it (mesh maintenance, the full
-health checks, a convergence check, a checkpoint: at the standard preset every 5 steps
-at most), and the neighbourhood is chosen anew on it. A vertex outside it can enter the
-carry-along's reach only by moving more than ``margin`` between two whole exports; each
-whole export measures how far the untracked vertices moved since the neighbourhood was
-chosen, and beyond half the margin chooses it anew (:meth:`Neighbourhood.valid`). The plate contacts lie within the neighbourhood for the same reason: a free
-vertex on the plate face has gap 0. Lengths in ``R``.
+health checks, a checkpoint, a cut: at the standard preset every 5 steps) and kept
+while its topology holds. A vertex outside the neighbourhood can come within the
+carry-along's reach only by moving more than ``margin``; each whole export measures how
+far the untracked vertices moved since the neighbourhood was chosen, and beyond half
+the margin chooses it anew (:meth:`Neighbourhood.valid`). The plate contacts lie within
+it for the same reason: a free vertex on the plate face has gap 0.
+
+The risk of the cadence: the vertex checks of :func:`orchestrate.physics.health.check`
+(off a mirror, across it, through the plate) see the vertices outside the neighbourhood
+only on the steps with a whole export, so a fault there (Evolver's projections keep
+them on their planes; a fold far from the SPB, which the facet checks of the same
+steps see too) is found up to ``remesh_every - 1`` steps late, and the step undone is
+then the last, not the one that made it. The convergence check measures its sweeps
+over the whole film in Evolver (``check_moved``). Lengths in ``R``.
 """
 
 from __future__ import annotations

@@ -134,17 +134,19 @@ def pipe_costs(datafile: Path, work: Path, repeat: int = 2000) -> dict:
         surface = session.surface
         mesh = surface.export()
         free = np.flatnonzero(~mesh.fixed & (mesh.ring == 0))[:300]
-        times = []
+        times, py = [], []
         for _ in range(20):
+            c0, p0 = ev.cpu_seconds(), _python_cpu()
             surface.set_positions(mesh.ids[free], mesh.points[free], axes="xz", defer=True)
-            c0 = ev.cpu_seconds()
             surface._run("")  # the moves file alone
             times.append(ev.cpu_seconds() - c0)
+            py.append(_python_cpu() - p0)
         per_move = (float(np.median(times)) - null_ev) / len(free)
+        per_move_py = (float(np.median(py)) - null_py) / len(free)
     finally:
         session.close()
     return {"null_batch_evolver_s": null_ev, "null_batch_python_s": null_py,
-            "move_statement_evolver_s": per_move}
+            "move_statement_evolver_s": per_move, "move_statement_python_s": per_move_py}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -179,7 +181,8 @@ def main(argv: list[str] | None = None) -> int:
     med["area_difference"] = abs(rows[-1]["project_area_norm"] - rows[-1]["peer_area_norm"])
     pipe["pipe_per_step_s"] = (med["project_batches_per_step"]
                                * (pipe["null_batch_evolver_s"] + pipe["null_batch_python_s"])
-                               + med["carried"] * pipe["move_statement_evolver_s"])
+                               + med["carried"] * (pipe["move_statement_evolver_s"]
+                                                   + pipe["move_statement_python_s"]))
     args.out.mkdir(parents=True, exist_ok=True)
     cols = list(rows[0])
     write_atomic(args.out / "peer.csv", ",".join(cols) + "\n" + "".join(
@@ -206,7 +209,8 @@ def markdown(med: dict, pipe: dict, steps: int, rounds: int) -> str:
         f"{med['area_difference']:.1e} apart ({med['vertices']:.0f} vertices).", "",
         f"The pipe: an empty batch {1e6 * pipe['null_batch_evolver_s']:.1f} us Evolver + "
         f"{1e6 * pipe['null_batch_python_s']:.1f} us Python; a move statement "
-        f"{1e6 * pipe['move_statement_evolver_s']:.2f} us Evolver; with "
+        f"{1e6 * pipe['move_statement_evolver_s']:.2f} us Evolver + "
+        f"{1e6 * pipe['move_statement_python_s']:.2f} us Python; with "
         f"{med['project_batches_per_step']:.1f} batches and {med['carried']:.0f} carried "
         f"vertices a step: {ms * pipe['pipe_per_step_s']:.2f} ms a step at most for an "
         "in-process Evolver to save.", ""])
