@@ -89,6 +89,7 @@ class Surface:
         self._topology: Mesh | None = None  # the last whole export, while still valid
         self._mode = "whole"  # of the pending export: "whole", "positions" or "near"
         self.tracked: Tracked | None = None  # export_near's vertices, for this topology
+        self._track_sent = False
         self.near_next = False  # the next sweep's export may be theirs alone
         self.may_touch = True  # a vertex may lie on the plate face (else no release_plate)
         self.area = float("nan")  # total_area (R^2) with the last export
@@ -152,9 +153,9 @@ class Surface:
         self.may_touch = True  # averaging, say, may have put a vertex on the face
 
     def track(self, tracked: Tracked) -> None:
-        """Make ``tracked`` the vertices of ``export_near`` (sent with the next batch)."""
-        self.tracked = tracked
-        self._pending.extend(tracked.statements())
+        """Make ``tracked`` the vertices of ``export_near`` (sent with the first batch
+        that exports them, so that a change of topology before it costs nothing)."""
+        self.tracked, self._track_sent = tracked, False
 
     def _export_command(self, near: bool = False) -> str:
         """``near``: the tracked vertices alone, if there are tracked vertices."""
@@ -162,6 +163,9 @@ class Surface:
             self._mode = "whole"
         else:
             self._mode = "near" if near and self.tracked is not None else "positions"
+        if self._mode == "near" and not self._track_sent:
+            self._pending.extend(self.tracked.statements())
+            self._track_sent = True
         what = {"whole": "export_film", "positions": "export_positions",
                 "near": "export_near"}[self._mode]
         return f'{what} >>> "{self._export}"; printf "@A %.17g\\n", total_area'
@@ -177,10 +181,7 @@ class Surface:
             self._last = self._topology = read_export(self._export, self.labels)
         return self._last
 
-    @property
-    def whole(self) -> bool:
-        """Whether the last export was of every vertex."""
-        return self._mode != "near"
+    whole = property(lambda self: self._mode != "near", doc="the last export was whole")
 
     def _touching(self) -> bool:
         """Whether a free vertex of the last export lies on the plate face: what
