@@ -51,3 +51,32 @@ def test_carry_along_respects_mirrors_and_decays():
     free = ~on_z
     np.testing.assert_allclose(mags[free], 0.01 * (1 - d[free] / 0.2), rtol=1e-12)
     assert d[np.argmin(mags)] == d.max()
+
+
+def test_new_spb_vertex_next_to_a_mirror_end_uses_the_mirror_image():
+    # An SPB symmetric about the mirror z = 0 (a circle centred on the x axis: the neck's
+    # contour), refined next to its end on the mirror. The cubic through the end's
+    # mirror image is O(h^4) on the curve; the one-sided quadratic used to be O(h^3),
+    # which at edge 0.015 R put the new vertex 3e-4 R off and cos Psi 0.02 off.
+    mesh = catenoid_mesh(catenoid(0.6), Domain(frozenset("xz"), 0.004), 0.1)
+    (chain,) = spb_chains(mesh)
+    v = chain.vertices if chain.mirror_start == "mirror_z" else chain.vertices[::-1]
+    chain.vertices = v
+    chain.mirror_start, chain.mirror_end = "mirror_z", chain.mirror_end or "mirror_x"
+    r, x0 = 0.3, 0.72  # the contour: (x - x0)^2 + z^2 = r^2, nearest the axis at z = 0
+    h = 0.08
+    angles = np.concatenate([[0.0, 0.5 * h], h * np.arange(1, len(v) - 1)])
+    mesh.points[v, 0] = x0 - r * np.cos(angles)
+    mesh.points[v, 2] = r * np.sin(angles)
+    exact = mesh.points[v[1]].copy()
+    mesh.points[v[1]] = 0.5 * (mesh.points[v[0]] + mesh.points[v[2]])  # the chord midpoint
+    old = {int(mesh.ids[i]) for i in v if i != v[1]}
+    idx, pos = place_new_spb_vertices(mesh, [chain], old)
+    assert list(idx) == [v[1]]
+    error = np.linalg.norm(pos[0] - exact)
+    # the one-sided quadratic through the three old vertices, as before
+    from orchestrate.physics.remesh import _midway
+    quadratic = _midway(mesh.points[[v[0], v[2], v[3]]], 0)
+    quadratic[1] = mesh.points[v[1], 1]
+    assert error < 0.1 * np.linalg.norm(quadratic - exact)
+    assert error < 1e-6
