@@ -42,11 +42,8 @@
 //                           count, then the tail and head vertex ids of every edge, in
 //                           Evolver's order (a checkpoint writes its edges in that order,
 //                           so that the restarted Evolver sums its sweeps as this one)
-//   check_mark              keep every vertex's position in the vertex attributes
-//                           chk_x, chk_y, chk_z (before a sweep of a convergence check)
-//   check_moved             print "@MOVED <largest distance of a vertex from its
-//                           check_mark position> <mean edge length>": the convergence
-//                           check's measure of a sweep, over the whole film, in Evolver
+//   check_define            define the vertex attributes of evolver/check.cmd (the
+//                           convergence check's measure of a sweep, in Evolver)
 //   save_film               keep every vertex's position (x, y, z, and p1 on a ring) in
 //                           the vertex attributes snap_x, snap_y, snap_z, snap_p: the
 //                           snapshot a step starts from (cheap: about 0.05 us a vertex)
@@ -136,15 +133,13 @@ export_edges := {
   foreach edge ee do binary_printf "%lf%lf", ee.vertex[1].id, ee.vertex[2].id
 }
 
-define vertex attribute chk_x real
-define vertex attribute chk_y real
-define vertex attribute chk_z real
-
-check_mark := { set vertex chk_x x; set vertex chk_y y; set vertex chk_z z }
-
-check_moved := {
-  printf "@MOVED %.17g %.17g\n", sqrt(max(vertex, (x - chk_x)^2 + (y - chk_y)^2 + (z - chk_z)^2)),
-    avg(edge, length)
+// check_mark and check_moved need the vertex attributes chk_x, chk_y, chk_z, defined by
+// check_define when a run first measures a sweep (every attribute goes into every
+// dump: a snapshot costs ~15% more with them)
+check_define := {
+  define vertex attribute chk_x real;
+  define vertex attribute chk_y real;
+  define vertex attribute chk_z real
 }
 
 define vertex attribute snap_x real

@@ -10,11 +10,9 @@ for the stored part of the film (the quarter, say); Evolver's film tension is 1.
 What crosses the pipe is kept small, since Evolver answers every input line with a
 prompt and parses text slowly: queued moves are written to a scratch command file,
 one statement list on one line, and the batch reads it (``read "moves.cmd"``); an
-export is the whole mesh only after a change of topology (or of the fixed flags),
-otherwise the positions alone (``export_positions``), put into the last whole export,
-and between the steps that need the whole film only the vertices near the SPB
-(``export_near``, :mod:`orchestrate.evolver.tracked`). Every export brings the film's
-area with it (Evolver's ``total_area``, printed to 17 digits: exact).
+export is the whole mesh after a change of topology (or of the fixed flags), else the
+positions alone (``export_positions``), or only those near the SPB (``export_near``,
+:mod:`orchestrate.evolver.tracked`); each brings ``total_area`` (to 17 digits: exact).
 """
 
 from __future__ import annotations
@@ -89,7 +87,7 @@ class Surface:
         self._topology: Mesh | None = None  # the last whole export, while still valid
         self._mode = "whole"  # of the pending export: "whole", "positions" or "near"
         self.tracked: Tracked | None = None  # export_near's vertices, for this topology
-        self._track_sent = False
+        self._track_sent = self._measuring = False
         self.near_next = False  # the next sweep's export may be theirs alone
         self.may_touch = True  # a vertex may lie on the plate face (else no release_plate)
         self.area = float("nan")  # total_area (R^2) with the last export
@@ -239,6 +237,9 @@ class Surface:
                          measure: bool = False) -> tuple[bool, Mesh]:
         """Deferred moves, one sweep and the export in a single batch (one round trip).
         ``measure``: also how far the sweep moved the film (:attr:`moved`)."""
+        if measure and not self._measuring:  # its attributes, once (film.cmd)
+            self._run(f'check_define; read "{command_file("check.cmd")}"')
+            self._measuring = True
         self._pending += ["check_mark"] if measure else []
         indefinite, out = self._sweep(method, g_steps, export=True, pin=pin, measure=measure)
         m = re.search(r"@MOVED ([-+.\deEinfa]+) ([-+.\deEinfa]+)", out) if measure else None

@@ -336,8 +336,11 @@ class Film:
         r, state = self.scene.relax, self.state
         state.steps_since_check += int(counts_as_step)
         check = force_check or state.steps_since_check >= r.check_every
-        # the neighbourhood alone, unless the step needs the whole film
-        self.surface.near_next = not self.whole_next
+        # how far a check's sweep moves the film: measured in Evolver when the run checks
+        # every step (the attributes it needs make every snapshot dearer), else from
+        # whole exports; the neighbourhood alone unless the step needs the whole film
+        measure = check and r.check_every <= 1
+        self.surface.near_next = not self.whole_next and (measure or not check)
         sweeps = indefinite = 0
         for _ in range(min_sweeps - 1):
             indefinite += self.surface.relax_sweep(first or r.method, r.g_steps)
@@ -351,14 +354,14 @@ class Film:
             state.steps_since_check = 0
             while True:
                 before_cos = self.cos_psi_all()
-                # vertices on the plate face held for the check (pin_contacts); how far
-                # the sweep moved the film is measured in Evolver, over the whole film
+                before = None if measure else self.mesh.points.copy()
+                # vertices on the plate face held for the check (pin_contacts)
                 bad, mesh = self.surface.relax_and_export(r.method, r.g_steps, pin=True,
-                                                          measure=True)
+                                                          measure=measure)
                 indefinite += bad
                 sweeps += 1
                 self.refresh(mesh)
-                residual = self._change(before_cos)
+                residual = self._change(before_cos, before)
                 if residual <= r.tolerance or sweeps >= r.max_iterations:
                     break
         self.relax_stats = RelaxStats(sweeps, residual, indefinite)
@@ -374,15 +377,24 @@ class Film:
         on = off[m.points[off, 1] - half <= plate_contact.ON_FACE]
         return plate_contact.classify(m, self.chains, on, self.scene.stop.pinch_radius, half)
 
-    def _change(self, before_cos: np.ndarray) -> float:
+    def _change(self, before_cos: np.ndarray, before: np.ndarray | None) -> float:
         """The convergence check's measure of the last sweep: the largest move of a
-        vertex in mean edge lengths (Evolver's, :attr:`Surface.moved`) or the largest
-        change of ``cos Psi``, whichever is larger."""
-        distance, mean_edge = self.surface.moved
+        vertex in mean edge lengths (from ``before``, or Evolver's when None:
+        :attr:`Surface.moved`) or the largest change of ``cos Psi``, the larger."""
+        if before is None:
+            distance, mean_edge = self.surface.moved
+            moved = distance / mean_edge
+        elif before.shape != self.mesh.points.shape:
+            return math.inf
+        else:
+            edges = self.mesh.edges
+            mean_edge = float(np.mean(np.linalg.norm(
+                self.mesh.points[edges[:, 1]] - self.mesh.points[edges[:, 0]], axis=1)))
+            moved = float(np.max(np.linalg.norm(self.mesh.points - before, axis=1))) / mean_edge
         now = self.cos_psi_all()
         dcos = float(np.max(np.abs(now - before_cos))) if now.shape == before_cos.shape \
             and now.size else 0.0
-        return max(distance / mean_edge, dcos)
+        return max(moved, dcos)
 
     def remesh(self, near_spb: bool = True, stages: int = 1, scale: float = 1.0,
                spb_free: bool = False) -> RemeshCounts:

@@ -191,10 +191,10 @@ def run_frame(scene: Scene, rd: RunDir) -> dict:
             session.surface.fix_rings()  # the film's stability, not its mesh's on the rings
             eig = session.surface.lowest_eigenvalue()
         session.surface.dump(rd.file(FRAME_FILM))
+        mesh = film.mesh  # the whole film, read while Evolver holds it
         cpu = session.evolver.cpu_seconds()
     finally:
         session.close()
-    mesh = film.mesh
     spb = np.concatenate([ca.chain.vertices for ca in film.contacts])
     cos_psi = np.concatenate([ca.cos_psi for ca in film.contacts])
     movable = np.concatenate([ca.chain.movable(mesh) for ca in film.contacts])
