@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis import runformat as fmt
+from analysis.kernel import runformat as fmt
 from orchestrate.evolver.session import Session
 from orchestrate.files import write_atomic, write_json
 from orchestrate.paths import RUNS, evolver_binary

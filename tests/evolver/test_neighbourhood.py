@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis import runformat as fmt
+from analysis.kernel import runformat as fmt
 from orchestrate.evolver import surface
 from orchestrate.run.engine import Engine
 from orchestrate.run.rundir import RunDir
