@@ -42,14 +42,13 @@
 //                           count, then the tail and head vertex ids of every edge, in
 //                           Evolver's order (a checkpoint writes its edges in that order,
 //                           so that the restarted Evolver sums its sweeps as this one)
-//   check_define            define the vertex attributes of evolver/check.cmd (the
-//                           convergence check's measure of a sweep, in Evolver)
 //   save_film               keep every vertex's position (x, y, z, and p1 on a ring) in
 //                           the vertex attributes snap_x, snap_y, snap_z, snap_p: the
 //                           snapshot a step starts from (cheap: about 0.05 us a vertex)
 //   restore_film            put every vertex back where save_film found it (valid
 //                           while the topology is unchanged: no refine, no delete)
-// Films with a plate also read evolver/spb.cmd (fix_spb, unfix_spb).
+// Films with a plate also read evolver/spb.cmd (fix_spb, unfix_spb); a run that checks
+// its relaxation every step, evolver/check.cmd (check_mark, check_moved).
 // Lengths in units of the ring radius R.
 
 relax_hessian := { quiet on; hessian; quiet off }
@@ -131,15 +130,6 @@ export_near := {
 export_edges := {
   binary_printf "%lf", edge_count;
   foreach edge ee do binary_printf "%lf%lf", ee.vertex[1].id, ee.vertex[2].id
-}
-
-// check_mark and check_moved need the vertex attributes chk_x, chk_y, chk_z, defined by
-// check_define when a run first measures a sweep (every attribute goes into every
-// dump: a snapshot costs ~15% more with them)
-check_define := {
-  define vertex attribute chk_x real;
-  define vertex attribute chk_y real;
-  define vertex attribute chk_z real
 }
 
 define vertex attribute snap_x real

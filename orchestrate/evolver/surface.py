@@ -237,8 +237,8 @@ class Surface:
                          measure: bool = False) -> tuple[bool, Mesh]:
         """Deferred moves, one sweep and the export in a single batch (one round trip).
         ``measure``: also how far the sweep moved the film (:attr:`moved`)."""
-        if measure and not self._measuring:  # its attributes, once (film.cmd)
-            self._run(f'check_define; read "{command_file("check.cmd")}"')
+        if measure and not self._measuring:  # its procedures and attributes, once
+            self._run(f'quietload on; read "{command_file("check.cmd")}"')
             self._measuring = True
         self._pending += ["check_mark"] if measure else []
         indefinite, out = self._sweep(method, g_steps, export=True, pin=pin, measure=measure)
