@@ -22,8 +22,9 @@ The risk of the cadence: the vertex checks of :func:`orchestrate.physics.health.
 only on the steps with a whole export, so a fault there (Evolver's projections keep
 them on their planes; a fold far from the SPB, which the facet checks of the same
 steps see too) is found up to ``remesh_every - 1`` steps late, and the step undone is
-then the last, not the one that made it. The convergence check measures its sweeps
-over the whole film in Evolver (``check_moved``). Lengths in ``R``.
+then the last, not the one that made it. A convergence check measures its sweeps
+over the whole film: from whole exports, or in Evolver (``evolver/check.cmd``) for a
+run that checks every step. Lengths in ``R``.
 """
 
 from __future__ import annotations
