@@ -94,13 +94,15 @@ class CellFilm:
         if not self._gas_ready:
             self.surface._run("quiet on; init_gas; quiet off")
             self._gas_ready = True
-        before = None
+        before, change = None, np.inf
         for k in range(1, max_sweeps + 1):
             _, mesh = self.surface.relax_and_export(method)
             p = self.gas()[1]
             now = self.contact(mesh, p).cos_psi
-            if before is not None and np.abs(now - before).max() < tolerance:
-                return mesh, p, k
+            if before is not None:
+                change = float(np.abs(now - before).max())
+                if change < tolerance:
+                    return mesh, p, k
             before = now
         raise RuntimeError(f"the lamella did not settle in {max_sweeps} {method} sweeps "
-                           f"(last change of cos Psi {np.abs(now - before).max():.3g})")
+                           f"(last change of cos Psi {change:.3g})")
