@@ -38,8 +38,8 @@ from orchestrate.evolver.hele_shaw_cell import CellFilm
 from orchestrate.evolver.hele_shaw_render import render_hele_shaw
 from orchestrate.physics.friction import FrictionLaw, PowerLaw
 from orchestrate.physics.hele_shaw_mesh import flat_lamella
-from orchestrate.physics.lamella import (QuarterArc, flux_pressure, flux_volume_rate,
-                                         pressure_from_evolver, speed)
+from orchestrate.physics.lamella import (QuarterArc, area_norm, flux_pressure,
+                                         flux_volume_rate, pressure_from_evolver, speed)
 from orchestrate.physics.mesh import Mesh
 from orchestrate.studies.lamella_static import EDGES, observed_orders
 
@@ -175,7 +175,6 @@ def main(argv: list[str] | None = None) -> None:
             got = [tr.pressure[-1] for tr, _ in runs]
             _row("flux 0.2: pressure", n, exact, got, edges)
             got = [tr.area_norm[-1] for tr, _ in runs]
-            from orchestrate.physics.lamella import area_norm
             _row("flux 0.2: area_norm", n, float(area_norm(exact / 4)), got, edges)
 
 

@@ -27,7 +27,9 @@ import numpy as np
 
 from orchestrate.evolver.hele_shaw_cell import CellFilm
 from orchestrate.evolver.hele_shaw_render import render_hele_shaw
+from orchestrate.physics import contact as area_contact
 from orchestrate.physics.hele_shaw_mesh import flat_lamella, on_arc
+from orchestrate.physics.spb import spb_chains
 from orchestrate.physics.lamella import QuarterArc, pressure_from_evolver
 
 WIDTH, START = 2.0, 1.0
@@ -67,12 +69,16 @@ def held_pressure(workdir: Path, pressure: float, edge: float, gap: float = 1.0,
                                                  spb_z=spb_z, pressure=pressure)
     arc = QuarterArc(pressure / 4.0, spb_z, gap, width)
     err = contact.cos_psi - arc.cos_psi
+    # what orchestrate.physics.contact reads from the area gradient alone
+    area_only = area_contact.contact_angles(mesh, spb_chains(mesh))[0].cos_psi
     return {"edge": edge, "vertices": len(mesh.points), "sweeps": sweeps,
             "shape": float(np.abs(arc.distance(mesh.points)).max()),
             "area": area / arc.flat_area - arc.area / arc.flat_area,
             "cos_psi_mean": contact.mean - arc.cos_psi,
             "cos_psi_inner": float(np.abs(err[1:-1]).max()),
             "cos_psi_max": float(np.abs(err).max()),
+            "area_gradient_mean": float(contact.length @ area_only / contact.length.sum())
+                                  - arc.cos_psi,
             "p_evolver": p_e}
 
 
@@ -116,7 +122,7 @@ def main(argv: list[str] | None = None) -> None:
             rows = [held_pressure(Path(tmp), pressure, e) for e in args.edges]
             print(f"\nSPB held, pressure P = {pressure:g} (c = {pressure / 4:g}): errors\n")
             print(_table(rows, ["shape", "area", "cos_psi_mean", "cos_psi_inner",
-                                "cos_psi_max"]))
+                                "cos_psi_max", "area_gradient_mean"]))
         for c in (0.25, 0.75):
             rows = [held_volume(Path(tmp), c, e) for e in args.edges]
             print(f"\nSPB held, volume of the arc c = {c:g} (P = {4 * c:g}): errors\n")

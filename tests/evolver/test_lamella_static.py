@@ -45,6 +45,11 @@ def test_held_lamella_error_is_second_order_in_the_edge(tmp_path):
     # split by a vertex on the mirror): measured orders 1.08, 1.04
     orders = observed_orders(list(EDGES), [r["cos_psi_max"] for r in rows])
     assert all(0.8 < o < 1.4 for o in orders), orders
+    # cos Psi from the area gradient alone (orchestrate/physics/contact.py) is biased by
+    # the half fan's curvature force: -3.1e-2 at the draft edge, first order
+    bias = [r["area_gradient_mean"] for r in rows]
+    assert all(b < -100 * abs(r["cos_psi_mean"]) for b, r in zip(bias, rows))
+    assert all(0.9 < o < 1.1 for o in observed_orders(list(EDGES), bias))
 
 
 def test_the_unit_conversion_holds_for_another_gap(tmp_path):
