@@ -171,10 +171,35 @@ ROD_TIMESERIES_COLUMNS: tuple[Column, ...] = (
     Column("area_norm", "pi R^2", "area of the whole film"),
 ) + _STEP_COLUMNS
 
+#: ``timeseries.csv`` of a lamella in a Hele-Shaw cell (``geometry.kind = "hele_shaw"``):
+#: lengths in the gap ``h``, times in ``h/v0``, pressures ``h Δp / γ``; ``plate_gap`` is
+#: the lowest free vertex above the plate ``y = 0``.
+LAMELLA_TIMESERIES_COLUMNS: tuple[Column, ...] = (
+    Column("step", "", "step number (0: the film at the start)"),
+    Column("t", "h/v0", "simulated time"),
+    Column("dt", "h/v0", "the step just taken"),
+    Column("phase", "text", "approach, then (a pillar) contact, wrapping, detached or divided"),
+    Column("pressure", "", "h Δp / γ of the gas behind the lamella (2 h p_Evolver; the "
+                           "fixed one or, under a flux, Evolver's Lagrange multiplier)"),
+    Column("gas_volume", "h^3", "gas behind the quarter lamella, from z = 0"),
+    Column("spb_position", "h", "mean z of the SPB on the plate, weighted by its length"),
+    Column("spb_speed", "v0", "d spb_position / dt over the last step"),
+    Column("spb_spread", "h", "range of z along the plate's SPB"),
+    Column("front_z", "h", "the film's most downstream z on the mid-gap mirror"),
+    Column("cos_psi_min", "", "smallest cos(Psi) over the moving SPB vertices"),
+    Column("cos_psi_max", "", "largest cos(Psi) over the moving SPB vertices"),
+    Column("cos_psi_mean", "", "plate SPB: cos(Psi) weighted by the vertices' SPB length"),
+    Column("area_norm", "W h / 4", "area of the quarter film over the flat lamella's"),
+    Column("pillar_spb_vertices", "", "vertices of the SPB on the pillar (0 before contact)"),
+    Column("wrap_deg", "deg", "largest angle of the pillar's SPB from its upstream "
+                              "generator (180: the downstream one)"),
+) + _STEP_COLUMNS
+
 #: The ``timeseries.csv`` columns of each geometry kind (``geometry.kind``; dynamic runs).
 TIMESERIES_BY_KIND: dict[str, tuple[Column, ...]] = {
     "catenoid": TIMESERIES_COLUMNS,
     "ring_rod": ROD_TIMESERIES_COLUMNS,
+    "hele_shaw": LAMELLA_TIMESERIES_COLUMNS,
 }
 
 
@@ -204,7 +229,21 @@ ROD_SPB_COLUMNS: tuple[Column, ...] = (
     Column("cos_psi", "", "cos of the contact angle at the vertex"),
 )
 
-SPB_BY_KIND: dict[str, tuple[Column, ...]] = {"catenoid": SPB_COLUMNS, "ring_rod": ROD_SPB_COLUMNS}
+#: ``spb.csv`` of a lamella in a cell: every SPB (the plate's, the pillar's) in the cell's
+#: frame (plate ``y = 0``, the channel along ``z``, lengths in ``h``).
+LAMELLA_SPB_COLUMNS: tuple[Column, ...] = (
+    Column("step", "", "step number"),
+    Column("t", "h/v0", "simulated time"),
+    Column("chain", "", "which stored SPB chain"),
+    Column("wall", "text", "the wall it lies on: plate or pillar"),
+    Column("x", "h", "SPB vertex across the channel (x = 0: the pillar's mirror)"),
+    Column("y", "h", "SPB vertex across the gap (0 on the plate)"),
+    Column("z", "h", "SPB vertex along the channel"),
+    Column("cos_psi", "", "cos of the contact angle at the vertex (Psi: film to its wall)"),
+)
+
+SPB_BY_KIND: dict[str, tuple[Column, ...]] = {"catenoid": SPB_COLUMNS, "ring_rod": ROD_SPB_COLUMNS,
+                                               "hele_shaw": LAMELLA_SPB_COLUMNS}
 
 #: The exact climb of a coaxial ring-and-rod run (``reference.csv``, the ODE of
 #: ``ds/dt = v0 (c(s)/rho)^(1/n)``, see docs/systems.md), on the run's own times.
@@ -249,7 +288,8 @@ SNAPSHOT_COLUMNS: tuple[Column, ...] = (
 
 #: Columns that hold text; every other column is a number (empty = not defined).
 TEXT_COLUMNS = frozenset(c.name for cols in (TIMESERIES_COLUMNS, SPB_COLUMNS, SNAPSHOT_COLUMNS,
-                                             ROD_TIMESERIES_COLUMNS, ROD_SPB_COLUMNS)
+                                             ROD_TIMESERIES_COLUMNS, ROD_SPB_COLUMNS,
+                                             LAMELLA_TIMESERIES_COLUMNS, LAMELLA_SPB_COLUMNS)
                          for c in cols if c.unit == "text")
 
 # -- summary.json -------------------------------------------------------------------------
@@ -307,6 +347,30 @@ SUMMARY_KEYS: dict[str, str] = {
     "kind": 'geometry.kind: "catenoid" (absent in older runs) or "ring_rod"',
     "s_end": "ring_rod: the SPB's mean height on the rod at the end, R (neck_radius: null)",
     "ring_height": "ring_rod: h, the ring's plane z = h, R",
+}
+
+#: Keys of a lamella's ``summary.json`` (``geometry.kind = "hele_shaw"``), beside the
+#: run's keys above (times in h/v0, lengths in h, pressures h Δp / γ).
+LAMELLA_SUMMARY_KEYS: dict[str, str] = {
+    "outcome": 'with a pillar: "detached" (its SPB reached x = 0 behind it: two SPBs '
+               'collided and the film left the pillar), "divided" (an arm of the film '
+               'touched x = 0 away from the pillar first: lamella division) or "pinned" '
+               '(neither by t_max); "translating" without a pillar',
+    "contact_t": "when the film first touched the pillar (null: never)",
+    "detach_t": "when the passage ended by a detachment or a division (null: neither)",
+    "drive": '"pressure", "flux" or null (no drive: no gas body)',
+    "pressure_peak": "the largest h Δp / γ recorded",
+    "pressure_end": "h Δp / γ at the end",
+    "speed_end": "the plate SPB's speed over the last step, v0",
+    "cos_psi_mean_end": "the plate SPB's length-weighted cos Psi at the end",
+    "area_norm_end": "the quarter film's area over the flat lamella's at the end",
+    "exact_speed": "the translating lamella's speed law.speed(P/4) (pressure drive), v0",
+    "exact_pressure": "its pressure 4 c with law.speed(c) = V (flux drive)",
+    "exact_area_norm": "its area arcsin(c)/c over the flat lamella's",
+    "gap": "h, the plate separation, in the scene's length unit",
+    "width": "W/h, the period of the cell across the channel",
+    "pillar_radius": "a/h (null without a pillar)",
+    "pillar_position": "z/h of the pillar's axis (null without one)",
 }
 
 #: The keys the analysis cannot do without.

@@ -27,6 +27,7 @@ class FakeFilm:
     convergence check, and a facet check fails ``bad_facets`` times."""
 
     scale, law, carried, clamped = 1.0, True, 0, 0
+    gas_body, gas, clock = None, (0.0, 0.0), 0.0  # no drive: no gas body
 
     def __init__(self, bad_relaxations: int = 0, bad_facets: int = 0):
         self.x = np.zeros((2, 3))
@@ -38,7 +39,7 @@ class FakeFilm:
     def spb_state(self):
         return self.x.copy(), V.copy(), np.ones(2)
 
-    def move_spb(self, targets):
+    def move_spb(self, targets, elapsed=None):
         self.x = np.array(targets, float)
         self.moves += 1
         sweeps, forced = self.relax_plan

@@ -29,7 +29,7 @@ class FakeSpb:
     def spb_state(self):
         return self.x.copy(), self.field(self.x), np.full(len(self.x), self.edge)
 
-    def move_spb(self, targets: np.ndarray) -> None:
+    def move_spb(self, targets: np.ndarray, elapsed=None) -> None:
         self.x = np.array(targets, float)
         self.relaxations += 1
 

@@ -10,7 +10,7 @@ import pytest
 from scipy.integrate import quad
 
 from orchestrate.physics import lamella as L
-from orchestrate.physics.friction import PowerLaw, SumLaw
+from analysis.kernel.friction import PowerLaw, SumLaw
 
 PRESSURES = [0.1, 1.0, 2.0, 3.0, 3.9]
 

@@ -10,17 +10,18 @@ in ``h``; pressures are Evolver's ``p_E`` unless named ``P`` (``h Δp/γ = 2 h p
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from orchestrate.evolver.driver import Evolver, EvolverError
+from orchestrate.evolver.driver import Evolver
+from orchestrate.evolver.hele_shaw_render import PillarGeometry
 from orchestrate.evolver.surface import Surface
 from orchestrate.physics import pressure_contact
 from orchestrate.physics.mesh import Mesh
 from orchestrate.physics.spb import spb_chains, dual_lengths
+from orchestrate.physics.wall import Plane, UprightCylinder
 
 
 @dataclass(frozen=True)
@@ -39,15 +40,18 @@ class CellFilm:
     loaded in Evolver; ``drive``: whether the datafile has the gas body."""
 
     def __init__(self, datafile: Path | str, labels: tuple[str, ...], drive: bool,
-                 log_path: Path | str | None = None, timeout: float = 120.0):
+                 log_path: Path | str | None = None, timeout: float = 120.0,
+                 pillar: PillarGeometry | None = None):
+        """``pillar``: the datafile's pillar, if it has one (its wall and procedures)."""
         self.ev = Evolver(datafile, log_path=log_path, timeout=timeout)
+        walls = (Plane(0.0),) + ((UprightCylinder(pillar.radius, 0.0, pillar.position),)
+                                 if pillar is not None else ())
         try:
-            self.surface = Surface(self.ev, labels)
+            self.surface = Surface(self.ev, labels, walls, body=drive)
         except BaseException:
             self.ev.close()
             raise
         self.drive = drive
-        self._gas_ready = not drive  # hessian needs the body's pressure (init_gas)
 
     def close(self) -> None:
         self.surface.close()
@@ -62,18 +66,11 @@ class CellFilm:
     # -- the gas --------------------------------------------------------------------
     def gas(self) -> tuple[float, float]:
         """``(volume, p_E)`` of the gas body (``h^3``, ``1/h``); ``(0, 0)`` without one."""
-        if not self.drive:
-            return 0.0, 0.0
-        out = self.surface._run("gas_state")
-        m = re.search(r"@GAS (\S+) (\S+)", out)
-        if not m:
-            raise EvolverError("gas_state printed nothing", command="gas_state", tail=out,
-                               datafile=self.ev.datafile)
-        return float(m.group(1)), float(m.group(2))
+        return self.surface.gas() if self.drive else (0.0, 0.0)
 
     def set_volume(self, volume: float) -> None:
-        """Prescribe the gas volume (``h^3``): the flux drive's step."""
-        self.surface._run(f"set_gas_volume({volume:.17g})")
+        """Prescribe the gas volume (``h^3``): the flux drive's step (with the next batch)."""
+        self.surface.set_gas_volume(volume)
 
     # -- relaxation -----------------------------------------------------------------
     def contact(self, mesh: Mesh, p_evolver: float) -> Contact:
@@ -91,9 +88,6 @@ class CellFilm:
         """Newton sweeps until ``cos Psi`` changes by less than ``tolerance`` at every
         SPB vertex between two sweeps; returns ``(mesh, p_E, sweeps)``. Raises
         RuntimeError if it has not settled after ``max_sweeps``."""
-        if not self._gas_ready:
-            self.surface._run("quiet on; init_gas; quiet off")
-            self._gas_ready = True
         before, change = None, np.inf
         for k in range(1, max_sweeps + 1):
             _, mesh = self.surface.relax_and_export(method)

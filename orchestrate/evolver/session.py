@@ -15,13 +15,15 @@ class Session:
     """One Evolver process holding the film, started from a datafile."""
 
     def __init__(self, datafile: Path, labels: tuple[str, ...], log_path: Path | None, *,
-                 wall: Wall | None, timeout: float = 300.0, factorisation: str = "min_degree"):
+                 wall: Wall | tuple[Wall, ...] | None, timeout: float = 300.0,
+                 factorisation: str = "min_degree", body: bool = False):
         """``timeout``: seconds Evolver may take for one batch (scene ``relax.timeout``);
         ``factorisation``: how Evolver factors the Hessian (scene ``relax.factorisation``);
-        ``wall``: the wall the film's SPB lies on (its procedures are read)."""
+        ``wall``: the wall the film's SPB lies on, or its walls (their procedures are
+        read); ``body``: the datafile has the gas body of a drive."""
         self.evolver = Evolver(datafile, log_path=log_path, timeout=timeout,
                                allow_warnings=EXPECTED_WARNINGS)
-        self.surface = Surface(self.evolver, labels, wall)
+        self.surface = Surface(self.evolver, labels, wall, body)
         self.surface.factorisation(factorisation)
 
     def close(self) -> tuple[float, float, int, int]:

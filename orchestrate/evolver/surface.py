@@ -65,33 +65,40 @@ RELAX_COMMANDS = {
 
 class Surface:
     """A film loaded in Evolver; ``labels`` are its declared constraints, ``wall`` the
-    wall its SPB lies on (None: no SPB)."""
+    wall its SPB lies on (None: no SPB) or the walls (the first, the plate, is the one
+    whose contacts a check pins); ``body``: the datafile has a drive's gas body."""
 
-    def __init__(self, evolver: Evolver, labels: tuple[str, ...], wall: Wall | None):
-        """Reads ``evolver/film.cmd`` and the wall's procedures (``wall.commands``:
+    def __init__(self, evolver: Evolver, labels: tuple[str, ...],
+                 wall: Wall | tuple[Wall, ...] | None, body: bool = False):
+        """Reads ``evolver/film.cmd`` and each wall's procedures (``wall.commands``:
         ``spb.cmd`` on the plate, ``rod.cmd`` on a rod); on a one-sided wall (the plate)
         every free element goes on its one-sided constraint."""
         self.ev = evolver
         self.labels = labels
-        self.wall = wall if wall is not None and wall.label in labels else None
+        walls = () if wall is None else wall if isinstance(wall, tuple) else (wall,)
+        self.walls = tuple(w for w in walls if w.label in labels)
+        self.wall = self.walls[0] if self.walls else None
         #: the film may touch the wall's face but not cross it: the plate
         self.one_sided = self.wall is not None and self.wall.one_sided
+        self._sided = tuple(w for w in self.walls if w.one_sided)  # a plate, a pillar
+        self._gas_ready = not body  # the first sweep with a body needs init_gas first
         self._scratch = Path(tempfile.mkdtemp(prefix="film-", dir=_scratch_root()))
         self._export = self._scratch / "export.bin"
         self._moves = self._scratch / "moves.cmd"
         self._cleanup = weakref.finalize(self, shutil.rmtree, str(self._scratch), True)
         self._pending: list[str] = []  # deferred move statements, sent with the next batch
+        self._then: list[str] = []  # deferred commands, sent after them (recalculated)
         self._topology: Mesh | None = None  # the last whole export, while still valid
         self._positions_only = False  # the pending export is export_positions
         self._pinned = False  # the last sweep held some plate contacts fixed
         self._last: Mesh | None = None  # the last export, whole or positions only
         self._face: float | None = None  # the plate face's height thick/2 (R)
         self.sweeps = 0  # relaxation sweeps run (Newton steps, or g batches)
-        files = ["film.cmd"] + ([self.wall.commands] if self.wall is not None else [])
+        files = ["film.cmd"] + list(dict.fromkeys(w.commands for w in self.walls))
         for name in files:
             self.ev.run(f'quietload on; read "{command_file(name)}"', what=f"loading evolver/{name}")
-        if self.one_sided:
-            self.ev.run("hold_above_plate", what="the one-sided plate constraint")
+        for w in self._sided:
+            self.ev.run(w.hold, what=f"the one-sided {w.label} constraint")
         self._conj = False
         self._require(DATAFILE_PROCEDURES)
         if self.one_sided:
@@ -127,6 +134,9 @@ class Surface:
         projections onto them commute with these moves).
         """
         what = ""
+        if self._then:
+            commands = _one_line("; ".join(self._then), commands)
+            self._then = []
         if self._pending:
             self._moves.write_text("autorecalc off\n"
                                    + pack_statements(self._pending, MOVE_LINE)
@@ -219,6 +229,9 @@ class Surface:
             self._pending.append("conj_grad on" if want_conj else "conj_grad off")
             self._conj = want_conj
         cmd = RELAX_COMMANDS[method].format(g_steps=g_steps)
+        others = [w.release for w in self._sided if w is not self.wall]
+        if others:  # a pillar's: lift its contacts a hair off it
+            cmd = _one_line("; ".join(others), cmd)
         if self.one_sided:  # the datafile's procedures (templates/_procedures.fe.j2)
             # fixing or freeing contacts changes the exported fixed flags; the film rarely
             # touches the plate (one step of the default run), so ask only then
@@ -226,7 +239,10 @@ class Surface:
             if pinning or self._pinned:
                 self._changed_topology()
             self._pinned = pinning
-            cmd = _one_line("pin_contacts" if pin else "release_plate", cmd)
+            cmd = _one_line("pin_contacts" if pin else self.wall.release, cmd)
+        if not self._gas_ready:  # the body's pressure, which hessian needs (init_gas)
+            cmd = _one_line("quiet on; init_gas; quiet off", cmd)
+            self._gas_ready = True
         if export:
             cmd = _one_line(cmd, self._export_command())
         out = self._run(cmd, allow=(INDEFINITE, OFF_CONSTRAINT))
@@ -292,10 +308,12 @@ class Surface:
         self._run("release_plate")
 
     def fix_plate(self, fixed: bool = True) -> None:
-        """Hold the SPB (vertices on the plate, or on the rod) fixed while the film relaxes,
-        or free it."""
+        """Hold the SPB (vertices on the plate, or on the rod; on every wall of the film)
+        fixed while the film relaxes, or free it."""
         self._changed_topology()
-        self._run("fix_spb" if fixed else "unfix_spb")
+        names = [w.fix if fixed else w.unfix for w in self.walls] or \
+            ["fix_spb" if fixed else "unfix_spb"]
+        self._run("; ".join(names))
 
     def stretch(self, factor: float) -> None:
         """Scale ``z`` of the film and the rings by ``1 + factor``."""
@@ -313,12 +331,14 @@ class Surface:
         self._changed_topology()
         # on a plate: contacts pinned by a convergence check are released first (an edge
         # at a fixed vertex may not be deleted), the new vertices held above the plate
-        plate = self.one_sided
+        # (and off every other one-sided wall)
+        release = "".join(f"{w.release}; " for w in self._sided)
+        hold = "".join(f"; {w.hold}" for w in self._sided)
         try:
-            out = self._run(("release_plate; " if plate else "") +
+            out = self._run(release +
                             f"quiet on; remesh_edges({edge_min:.17g}, {edge_max:.17g}, "
                             f"{needle:.17g}, {near:.17g}, {near_y:.17g})" +
-                            ("; hold_above_plate" if plate else "") + "; quiet off")
+                            hold + "; quiet off")
         except EvolverError as exc:
             if any(w in p for p in exc.problems for w in BROKEN_BY_DELETE):
                 raise RemeshBroke(str(exc).splitlines()[0], command=exc.command,
@@ -342,6 +362,23 @@ class Surface:
             raise EvolverError("smooth_film printed no counts", tail=out,
                                datafile=self.ev.datafile)
         return int(m.group(1)), int(m.group(2))
+
+    def gas(self) -> tuple[float, float]:
+        """``(volume, pressure)`` of the datafile's gas body (``gas_state``): the fixed
+        pressure or the Lagrange multiplier of a prescribed volume, Evolver's units."""
+        out = self._run("gas_state")
+        m = re.search(r"@GAS (\S+) (\S+)", out)
+        if not m:
+            raise EvolverError("gas_state printed nothing (a datafile without the gas "
+                               "body of a drive?)", command="gas_state", tail=out,
+                               datafile=self.ev.datafile)
+        return float(m.group(1)), float(m.group(2))
+
+    def set_gas_volume(self, volume: float) -> None:
+        """Prescribe the gas body's volume (a flux drive), with the next batch after its
+        moves, and ``recalc``: without it a sweep on the same line started from stale body
+        data (a lamella under a flux then crept ahead of its gas, 7e-4 V in 4 h/v0)."""
+        self._then.append(f"set_gas_volume({volume!r}); recalc")
 
     def save(self) -> None:
         """Keep every vertex's position in Evolver (``save_film``), with the next batch."""

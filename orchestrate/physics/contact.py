@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from orchestrate.physics.mesh import Mesh, cross
+from orchestrate.physics.mesh import Mesh, MirrorPlane, cross
 from orchestrate.physics.spb import PLATE, SpbChain, dual_lengths, tangents
 from orchestrate.physics.wall import Wall
 
@@ -83,19 +83,31 @@ def spb_fans(mesh: Mesh, chains: list[SpbChain]) -> np.ndarray:
 
 
 def contact_angles(mesh: Mesh, chains: list[SpbChain], wall: Wall | None = None,
-                   fans: np.ndarray | None = None) -> list[ContactAngles]:
+                   fans: np.ndarray | None = None,
+                   mirrors: dict[str, MirrorPlane] | None = None) -> list[ContactAngles]:
     """``cos Psi`` and in-wall normals at every vertex of every SPB chain (on the plate
     unless ``wall`` says otherwise; ``fans``: :func:`spb_fans` of this mesh's topology,
-    if the caller has it)."""
+    if the caller has it), from the area gradient (a minimal surface)."""
     if not chains:
         return []
-    wall = PLATE if wall is None else wall
     force = -area_gradient(mesh.points, spb_fans(mesh, chains) if fans is None else fans)
+    return angles_from_force(mesh, chains, force, wall, mirrors)
+
+
+def angles_from_force(mesh: Mesh, chains: list[SpbChain], force: np.ndarray,
+                      wall: Wall | None = None,
+                      mirrors: dict[str, MirrorPlane] | None = None) -> list[ContactAngles]:
+    """``cos Psi`` at every vertex of the ``chains`` on ``wall`` (the plate unless said
+    otherwise) from ``force`` (N, 3), the force the film exerts on each vertex: minus
+    the gradient of its energy (the area, or ``A - p V`` for a film under a pressure,
+    :mod:`orchestrate.physics.pressure_contact`). ``mirrors``: the film's mirror planes,
+    on which a chain may end (default those through the origin)."""
+    wall = PLATE if wall is None else wall
     out = []
     for ch in chains:
         f = force[ch.vertices]
         p = mesh.points[ch.vertices]
-        t = tangents(mesh.points, ch, wall)
+        t = tangents(mesh.points, ch, wall, mirrors)
         n = wall.in_wall_normals(t, p)
         fy = wall.normal_part(f, p)
         fn = np.einsum("ij,ij->i", f, n)

@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from orchestrate.physics.mesh import MIRROR_NORMALS, Mesh, facet_angles, folded_facet_pairs
+from orchestrate.physics.mesh import MIRRORS, Mesh, MirrorPlane, facet_angles, folded_facet_pairs
 from orchestrate.physics.spb import SpbChain, self_intersects
 from orchestrate.physics.wall import Wall
 
@@ -85,8 +85,11 @@ class Health:
 
 
 def check(mesh: Mesh, chains: list[SpbChain], cos_psi: np.ndarray, settings,
-          wall: Wall | None, full: bool = True) -> Health:
-    """Geometric checks of one relaxed film (``settings``: the scene's ``[health]``).
+          wall: Wall | tuple[Wall, ...] | None, full: bool = True,
+          mirrors: dict[str, MirrorPlane] | None = None) -> Health:
+    """Geometric checks of one relaxed film (``settings``: the scene's ``[health]``);
+    ``wall``: the wall its SPB lies on, or its walls (``plate_gap`` is the first's);
+    ``mirrors``: its mirror planes (default those through the origin).
 
     The facet checks (angles, folds) cost most; with ``full=False`` they are skipped
     (the loop runs them every ``health.every`` steps and on every retried step).
@@ -97,7 +100,8 @@ def check(mesh: Mesh, chains: list[SpbChain], cos_psi: np.ndarray, settings,
         return h
     if full:
         _facet_checks(mesh, settings, h)
-    _constraint_checks(mesh, chains, settings, wall, h)
+    walls = () if wall is None else (wall,) if not isinstance(wall, tuple) else wall
+    _constraint_checks(mesh, chains, settings, walls, h, MIRRORS if mirrors is None else mirrors)
     return h
 
 
@@ -118,18 +122,21 @@ def _facet_checks(mesh: Mesh, settings, h: Health) -> None:
 
 
 def _constraint_checks(mesh: Mesh, chains: list[SpbChain], settings,
-                       wall: Wall | None, h: Health) -> None:
+                       walls: tuple[Wall, ...], h: Health,
+                       mirrors: dict[str, MirrorPlane]) -> None:
     offsets = []
-    for name, normal in MIRROR_NORMALS.items():
+    for name, plane in mirrors.items():
         if name not in mesh.labels:
             continue
-        side = mesh.points @ np.array(normal)
+        side = plane.side(mesh.points)
         on = mesh.on_constraint(name)
         offsets.append(np.abs(side[on]).max(initial=0.0))
         if (side < -settings.constraint_tol).any():
             worst = float(side.min())
             h.fail("off_constraint", f"a vertex is across the mirror {name} ({worst:.3g} R)")
-    if wall is not None and wall.label in mesh.labels:
+    for k, wall in enumerate(walls):
+        if wall.label not in mesh.labels:
+            continue
         y = wall.gap(mesh.points)  # on the plate: y - t/2
         offsets.append(np.abs(y[mesh.on_constraint(wall.label)]).max(initial=0.0))
         # The plate is a one-sided constraint of every free vertex (plate_contact): a
@@ -137,15 +144,19 @@ def _constraint_checks(mesh: Mesh, chains: list[SpbChain], settings,
         # it by more than rounding. A rod is not (yet): a hair inside it is contact, down
         # to penetration_tol. A ring ends on the wall: its vertices are not free.
         free = ~mesh.on_constraint(wall.label) & (mesh.ring == 0)
-        h.plate_gap = float(y[free].min(initial=np.inf))
+        gap = float(y[free].min(initial=np.inf))
+        if k == 0:
+            h.plate_gap = gap
         limit = PLATE_ROUNDING if wall.one_sided else settings.penetration_tol
-        if h.plate_gap < -limit:
-            h.fail("off_constraint", f"a vertex is {-h.plate_gap:.3g} R through the "
+        if gap < -limit:
+            h.fail("off_constraint", f"a vertex is {-gap:.3g} R through the "
                                      f"{wall.label} face")
     h.max_offset = float(max(offsets, default=0.0))
     if h.max_offset > settings.constraint_tol:
         h.fail("off_constraint", f"a vertex is {h.max_offset:.3g} R off its constraint plane")
+    by_label = {w.label: w for w in walls}
     for ch in chains:
+        wall = by_label.get(ch.wall, walls[0] if walls else None)
         p = mesh.points[ch.vertices]
         bad = 0
         if wall is None or wall.holds_axis:  # the SPB stays on its side of the axis
@@ -163,16 +174,21 @@ def _constraint_checks(mesh: Mesh, chains: list[SpbChain], settings,
 
 
 def check_step(h: Health, area_change: float, predicted: float, relax_residual: float,
-               relax_tolerance: float, settings) -> Health:
-    """The checks on a step's outcome (area and dissipation balance, relaxation)."""
-    if math.isfinite(area_change) and area_change > settings.area_tol:
-        h.fail("area_increase", f"area grew by {area_change:.3g} (tolerance {settings.area_tol:g})")
+               relax_tolerance: float, settings, work: float = 0.0) -> Health:
+    """The checks on a step's outcome (area and dissipation balance, relaxation).
+    ``work``: a gas body's pressure work over the step, ``int p dV``: the energy that
+    must not rise is then ``A - p V``, and it falls by the dissipation ``predicted``."""
+    energy = area_change - work if work else area_change
+    if math.isfinite(energy) and energy > settings.area_tol:
+        what = "energy A - pV" if work else "area"
+        h.fail("area_increase", f"{what} grew by {energy:.3g} (tolerance {settings.area_tol:g})")
     if math.isfinite(predicted) and abs(predicted) > settings.balance_floor \
-            and math.isfinite(area_change):
-        err = abs(area_change - predicted) / abs(predicted)
+            and math.isfinite(energy):
+        err = abs(energy - predicted) / abs(predicted)
         if err > settings.balance_tol:
-            h.fail("dissipation", f"dA = {area_change:.3g} vs -dt sum v cos(Psi) l = "
-                                  f"{predicted:.3g} ({100 * err:.3g}% off)")
+            h.fail("dissipation", f"{'dA - p dV' if work else 'dA'} = {energy:.3g} vs "
+                                  f"-dt sum v cos(Psi) l = {predicted:.3g} "
+                                  f"({100 * err:.3g}% off)")
     if math.isfinite(relax_residual) and relax_residual > relax_tolerance:
         h.fail("relaxation", f"relaxation residual {relax_residual:.3g} > {relax_tolerance:g}")
     return h

@@ -16,9 +16,9 @@ Constraint names (the template ``templates/hele_shaw.fe.j2`` declares them):
 * ``pillar``: the pillar's surface ``x^2 + (z - z_p)^2 = a^2`` (only when declared; no
   vertex is on it at the start, the lamella is upstream of the pillar).
 
-``midgap`` and ``mirror_w`` are not through the origin, so they are not in
-:data:`orchestrate.physics.mesh.MIRROR_NORMALS` (whose planes are): the code that moves
-vertices near mirrors must learn their offsets before it handles them.
+``midgap`` and ``mirror_w`` are not through the origin: :func:`cell_mirrors` gives the
+cell's planes with their offsets (:class:`orchestrate.physics.mesh.MirrorPlane`), which
+the code that keeps vertices on their side takes from the scene.
 
 Triangles: a lattice of near-equilateral triangles in rows parallel to the plate, every
 other row offset by half an edge and cut by the mirrors ``x = 0``, ``x = W/2`` through
@@ -42,11 +42,19 @@ import math
 import numpy as np
 
 from orchestrate.physics.lamella import QuarterArc
-from orchestrate.physics.mesh import Mesh
+from orchestrate.physics.mesh import Mesh, MirrorPlane
 
 #: The constraints of the cell's walls and mirrors, in the order the datafile exports
 #: them; ``pillar`` is appended when the scene declares one.
 CELL_LABELS = ("plate", "midgap", "mirror_x", "mirror_w")
+
+
+def cell_mirrors(width: float, gap: float = 1.0) -> dict[str, MirrorPlane]:
+    """The mirror planes of the quarter cell, normals into the stored film: ``x = 0``,
+    mid-gap ``y = h/2`` and ``x = W/2`` (in the unit of ``gap``)."""
+    return {"mirror_x": MirrorPlane((1.0, 0.0, 0.0)),
+            "midgap": MirrorPlane((0.0, -1.0, 0.0), -gap / 2.0),
+            "mirror_w": MirrorPlane((-1.0, 0.0, 0.0), -width / 2.0)}
 
 
 def cell_labels(pillar: bool) -> tuple[str, ...]:

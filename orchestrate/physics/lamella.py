@@ -42,7 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from orchestrate.physics.friction import FrictionLaw, PowerLaw
+from analysis.kernel.friction import FrictionLaw, PowerLaw
 
 #: ``P = h Δp/γ`` at which the arc is the semicircle tangent to the plates (``Psi = 0``);
 #: at and above it there is no lamella (blow-through).

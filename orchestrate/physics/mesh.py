@@ -8,7 +8,11 @@ running Evolver (:mod:`orchestrate.evolver.export`) for a checkpoint or a surger
 written into a datafile by :mod:`orchestrate.evolver.render`.
 
 Constraint names (``plate``, ``rod``, ``mirror_x``, ``mirror_y``, ``mirror_z``) and ring
-names (``ring_top``, ``ring_bottom``) are the ones the templates declare.
+names (``ring_top``, ``ring_bottom``) are the ones the templates declare. A mirror plane
+is a :class:`MirrorPlane` (its normal into the stored film and its offset): those of the
+catenoid pass through the origin (:data:`MIRRORS`); a scene may declare others (the
+Hele-Shaw cell's mid-gap ``y = h/2``), and the code that keeps vertices on their side
+takes the scene's planes.
 Orientation: facet normals point away from the axis (out of the catenoid).
 """
 
@@ -27,9 +31,30 @@ from orchestrate.physics.catenoid import Catenoid
 CONSTRAINTS = ("plate", "rod", "mirror_x", "mirror_y", "mirror_z")
 #: Parametric boundaries (the rings); index 0 means "on no ring".
 RINGS = ("", "ring_top", "ring_bottom")
-#: Unit normal of each mirror plane.
-MIRROR_NORMALS = {"mirror_x": (1.0, 0.0, 0.0), "mirror_y": (0.0, 1.0, 0.0),
-                  "mirror_z": (0.0, 0.0, 1.0)}
+
+
+@dataclass(frozen=True)
+class MirrorPlane:
+    """The mirror plane ``p . normal = offset``; ``normal`` is the unit normal pointing
+    into the stored film's side (lengths in the scene's unit)."""
+
+    normal: tuple[float, float, float]
+    offset: float = 0.0
+
+    def side(self, points: np.ndarray) -> np.ndarray:
+        """Signed distance of ``points`` (k, 3) from the plane, positive on the film's
+        side."""
+        d = np.asarray(points) @ np.array(self.normal)
+        return d - self.offset if self.offset else d
+
+
+#: The mirror planes through the origin, the film on their positive side (the catenoid's
+#: quarter: ``x >= 0``, ``z >= 0``).
+MIRRORS: dict[str, MirrorPlane] = {"mirror_x": MirrorPlane((1.0, 0.0, 0.0)),
+                                   "mirror_y": MirrorPlane((0.0, 1.0, 0.0)),
+                                   "mirror_z": MirrorPlane((0.0, 0.0, 1.0))}
+#: Unit normal of each mirror plane through the origin.
+MIRROR_NORMALS = {name: m.normal for name, m in MIRRORS.items()}
 
 
 @dataclass
@@ -183,17 +208,19 @@ def folded_facet_pairs(mesh: "Mesh", fold_deg: float) -> np.ndarray:
     return np.stack([o[bad], o[bad + 1]], axis=1)
 
 
-def clamp_to_mirrors(mesh: "Mesh", index: np.ndarray, displacement: np.ndarray) -> int:
+def clamp_to_mirrors(mesh: "Mesh", index: np.ndarray, displacement: np.ndarray,
+                     mirrors: dict[str, MirrorPlane] | None = None) -> int:
     """Shorten (in place) the displacements of vertices ``index`` that would take a vertex
-    more than half way to a mirror plane it is not on, so that none crosses a mirror
-    within two such moves; returns how many were shortened."""
+    more than half way to a mirror plane it is not on (``mirrors``: the film's, default
+    :data:`MIRRORS`), so that none crosses a mirror within two such moves; returns how
+    many were shortened."""
     count = 0
-    for name, normal in MIRROR_NORMALS.items():
+    for name, plane in (MIRRORS if mirrors is None else mirrors).items():
         if name not in mesh.labels:
             continue
-        m = np.array(normal)
+        m = np.array(plane.normal)
         off = ~mesh.on_constraint(name)[index]
-        side = mesh.points[index] @ m
+        side = plane.side(mesh.points[index])
         toward = -(displacement @ m) * np.sign(side)
         over = off & (toward > 0.5 * np.abs(side))
         if over.any():

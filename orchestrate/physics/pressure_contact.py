@@ -27,13 +27,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from orchestrate.physics.contact import ContactAngles, area_gradient, spb_fans
-from orchestrate.physics.mesh import Mesh, cross
-from orchestrate.physics.spb import (PLATE_NORMAL, SpbChain, dual_lengths, in_plane_normals,
-                                     in_wall_normals, tangents)
-from orchestrate.physics.wall import Plane, Wall
-
-E_Z = np.array([0.0, 0.0, 1.0])
+from orchestrate.physics.contact import ContactAngles, angles_from_force, area_gradient, spb_fans
+from orchestrate.physics.mesh import Mesh, MirrorPlane, cross
+from orchestrate.physics.spb import SpbChain
+from orchestrate.physics.wall import Wall
 
 
 def facet_volumes(points: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -73,25 +70,13 @@ def energy_forces(mesh: Mesh, pressure: float, sign: float = -1.0,
 
 
 def contact_angles(mesh: Mesh, chains: list[SpbChain], pressure: float, sign: float = -1.0,
-                   wall: Wall | None = None) -> list[ContactAngles]:
+                   wall: Wall | None = None, fans: np.ndarray | None = None,
+                   mirrors: dict[str, MirrorPlane] | None = None) -> list[ContactAngles]:
     """``cos Psi`` at every vertex of every SPB chain on ``wall`` (the plate unless said
-    otherwise) from ``F_i = -grad_i (A - p V)``; ``pressure`` Evolver's ``p_E``."""
+    otherwise) from ``F_i = -grad_i (A - p V)``; ``pressure`` Evolver's ``p_E``; ``fans``:
+    :func:`orchestrate.physics.contact.spb_fans` of this topology, if the caller has it;
+    ``mirrors`` as in :func:`orchestrate.physics.contact.angles_from_force`."""
     if not chains:
         return []
-    force = energy_forces(mesh, pressure, sign, spb_fans(mesh, chains))
-    out = []
-    for ch in chains:
-        f = force[ch.vertices]
-        if wall is None or isinstance(wall, Plane):
-            t = tangents(mesh.points, ch)
-            n = in_plane_normals(t)
-            fw = f @ PLATE_NORMAL
-        else:
-            t = tangents(mesh.points, ch, wall)
-            nw = wall.normal(mesh.points[ch.vertices])
-            n = in_wall_normals(t, nw)
-            fw = np.einsum("ij,ij->i", f, nw)
-        fn = np.einsum("ij,ij->i", f, n)
-        out.append(ContactAngles(ch, fn / np.hypot(fn, fw), n, t,
-                                 dual_lengths(mesh.points, ch), f))
-    return out
+    force = energy_forces(mesh, pressure, sign, spb_fans(mesh, chains) if fans is None else fans)
+    return angles_from_force(mesh, chains, force, wall, mirrors)

@@ -8,7 +8,11 @@ vertices next to it. Two remedies, both here:
 * :func:`carry_along`: every free vertex within ``carry_length`` of the SPB moves
   with the nearest SPB vertex by the fraction ``1 - distance/carry_length`` of its
   displacement (components normal to a mirror plane it lies on removed, never
-  across a mirror). The relaxation then only corrects the normal part.
+  across a mirror). The relaxation then only corrects the normal part. A film that
+  translates as a whole (a lamella pushed along a channel) is carried rigidly instead
+  (``rigid``: the whole displacement, whatever the distance within ``carry_length``):
+  a decaying carry lets the relaxation, which moves vertices along the normal only,
+  slide them towards the plate step after step.
 * periodic maintenance (``evolver/film.cmd``): refine edges longer than
   ``edge_max``, delete edges shorter than ``edge_min`` (the SPB is unfixed for that,
   so its own short edges merge too), equiangulate, vertex-average.
@@ -21,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from orchestrate.physics.mesh import MIRROR_NORMALS, Mesh, clamp_to_mirrors
+from orchestrate.physics.mesh import MIRRORS, Mesh, MirrorPlane, clamp_to_mirrors
 
 
 @dataclass
@@ -43,11 +47,14 @@ class Carry:
 
 
 def carry_along(mesh: Mesh, spb_index: np.ndarray, spb_displacement: np.ndarray,
-                length: float) -> Carry:
+                length: float, rigid: bool = False,
+                mirrors: dict[str, MirrorPlane] | None = None) -> Carry:
     """Displacements of the free vertices near the SPB (see the module docstring).
 
     ``spb_index``: mesh indices of all SPB vertices (moving or not);
-    ``spb_displacement``: their displacements, (k, 3).
+    ``spb_displacement``: their displacements, (k, 3); ``rigid``: the whole displacement
+    within ``length`` instead of a fraction decaying with the distance; ``mirrors``: the
+    film's mirror planes (default those through the origin).
     """
     if length <= 0 or len(spb_index) == 0:
         return Carry(np.zeros(0, int), np.zeros((0, 3)))
@@ -63,14 +70,18 @@ def carry_along(mesh: Mesh, spb_index: np.ndarray, spb_displacement: np.ndarray,
     dist, nearest = tree.query(mesh.points[free], distance_upper_bound=length)
     near = np.isfinite(dist)
     index = free[near]
-    weight = 1.0 - dist[near] / length
-    disp = weight[:, None] * spb_displacement[nearest[near]]
-    for name, normal in MIRROR_NORMALS.items():  # a vertex on a mirror slides on it
+    if rigid:
+        disp = spb_displacement[nearest[near]].copy()
+    else:
+        weight = 1.0 - dist[near] / length
+        disp = weight[:, None] * spb_displacement[nearest[near]]
+    planes = MIRRORS if mirrors is None else mirrors
+    for name, plane in planes.items():  # a vertex on a mirror slides on it
         if name in mesh.labels:
-            m = np.array(normal)
+            m = np.array(plane.normal)
             on_it = mesh.on_constraint(name)[index]
             disp[on_it] -= np.outer(disp[on_it] @ m, m)
-    clamp_to_mirrors(mesh, index, disp)  # never across one: at most half its distance
+    clamp_to_mirrors(mesh, index, disp, planes)  # never across one: at most half its distance
     keep = np.linalg.norm(disp, axis=1) > 0
     return Carry(index[keep], disp[keep])
 

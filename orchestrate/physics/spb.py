@@ -12,7 +12,10 @@ face is ``y = t/2``; all vectors are in the lab frame, lengths in ``R``.
 
 At a chain end on a mirror plane the SPB continues into its mirror image, so its
 tangent there is the mirror's normal and its in-plane normal lies in the mirror:
-the end vertex slides on the mirror. Ends on a ring are fixed.
+the end vertex slides on the mirror. Ends on a ring are fixed. A film may meet several
+walls (a plate and a pillar standing on it): each chain lies on one (``SpbChain.wall``),
+and a vertex where two chains of two walls meet (a *junction*, on both walls) moves along
+the curve the walls share (:func:`junction_velocity`).
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from orchestrate.physics.mesh import MIRROR_NORMALS, Mesh, edge_index
+from orchestrate.physics.mesh import MIRRORS, Mesh, MirrorPlane, edge_index
 from orchestrate.physics.wall import Plane, Wall
 
 #: The plate's face as a wall, for callers that know no other (tangents only use its normal).
@@ -35,19 +38,24 @@ class SpbError(RuntimeError):
 @dataclass
 class SpbChain:
     """One SPB: mesh vertex indices in order; ``mirror_start``/``mirror_end`` name the
-    mirror constraint an end lies on (``""`` if none)."""
+    mirror constraint an end lies on (``""`` if none); ``wall``: the label of the wall
+    it lies on."""
 
     vertices: np.ndarray
     mirror_start: str = ""
     mirror_end: str = ""
+    wall: str = "plate"
 
     def movable(self, mesh: Mesh) -> np.ndarray:
         """Mask over ``vertices``: True where the SPB may move (not on a ring)."""
         return mesh.ring[self.vertices] == 0
 
 
-def spb_chains(mesh: Mesh, label: str = "plate") -> list[SpbChain]:
-    """All SPB chains of ``mesh``, each a path of border edges on the wall ``label``.
+def spb_chains(mesh: Mesh, label: str = "plate",
+               mirrors: dict[str, MirrorPlane] | None = None) -> list[SpbChain]:
+    """All SPB chains of ``mesh``, each a path of border edges on the wall ``label``;
+    ``mirrors``: the film's mirror planes (default :data:`orchestrate.physics.mesh.MIRRORS`),
+    on which a chain may end.
 
     Raises :class:`SpbError` if a plate vertex has two outgoing (or incoming) SPB
     edges or the edges close into a loop: an SPB that is not a simple curve.
@@ -74,29 +82,32 @@ def spb_chains(mesh: Mesh, label: str = "plate") -> list[SpbChain]:
             if len(path) > len(mesh.points):
                 raise SpbError("SPB edges form a loop")
         used.update(path)
-        chains.append(SpbChain(np.array(path, int), _mirror_of(mesh, path[0]),
-                               _mirror_of(mesh, path[-1])))
+        chains.append(SpbChain(np.array(path, int), _mirror_of(mesh, path[0], mirrors),
+                               _mirror_of(mesh, path[-1], mirrors), label))
     if len(used) < len(set(nxt) | set(prv)):
         raise SpbError("SPB edges form a closed loop with no end")
     return chains
 
 
-def _mirror_of(mesh: Mesh, v: int) -> str:
+def _mirror_of(mesh: Mesh, v: int, mirrors: dict[str, MirrorPlane] | None) -> str:
     if mesh.ring[v]:
         return ""
-    for name in MIRROR_NORMALS:
+    for name in MIRRORS if mirrors is None else mirrors:
         if name in mesh.labels and mesh.on[v, mesh.labels.index(name)]:
             return name
     return ""
 
 
-def tangents(points: np.ndarray, chain: SpbChain, wall: Wall = PLATE) -> np.ndarray:
+def tangents(points: np.ndarray, chain: SpbChain, wall: Wall = PLATE,
+             mirrors: dict[str, MirrorPlane] | None = None) -> np.ndarray:
     """Unit tangents along the chain, in its order, in the wall's tangent plane.
 
     Interior vertices: the bisector of the two adjacent edge directions (exact for
-    a circle whatever the spacing). Ends: the mirror normal on a mirror, else the
-    end edge's direction. On a curved wall the bisector's normal component is removed.
+    a circle whatever the spacing). Ends: the mirror normal on a mirror (``mirrors``,
+    default :data:`orchestrate.physics.mesh.MIRRORS`), else the end edge's direction. On
+    a curved wall the bisector's normal component is removed.
     """
+    planes = MIRRORS if mirrors is None else mirrors
     p = wall.flatten(points[chain.vertices])  # on the plate: projected onto its plane
     e = np.diff(p, axis=0)
     e /= np.linalg.norm(e, axis=1)[:, None]
@@ -105,7 +116,7 @@ def tangents(points: np.ndarray, chain: SpbChain, wall: Wall = PLATE) -> np.ndar
     t[0], t[-1] = e[0], e[-1]
     for idx, mirror in ((0, chain.mirror_start), (-1, chain.mirror_end)):
         if mirror:
-            m = np.array(MIRROR_NORMALS[mirror])
+            m = np.array(planes[mirror].normal)
             t[idx] = m * np.sign(t[idx] @ m or 1.0)
     t = wall.finish_tangents(t, points[chain.vertices])
     return t / np.linalg.norm(t, axis=1)[:, None]
@@ -135,3 +146,15 @@ def self_intersects(poly: np.ndarray) -> bool:
         s = (r[:, 0] * d[j, 1] - r[:, 1] * d[j, 0]) / den
         u = (r[:, 0] * d[i, 1] - r[:, 1] * d[i, 0]) / den
     return bool(np.any((np.abs(den) > 1e-300) & (s > 0) & (s < 1) & (u > 0) & (u < 1)))
+
+
+def junction_velocity(neighbour_velocities: np.ndarray, wall_normals: np.ndarray) -> np.ndarray:
+    """The velocity of a junction (a vertex on two walls, where an SPB on each meets):
+    the mean of the velocities of its neighbours along the two chains,
+    ``neighbour_velocities`` (k, 3), projected on the curve the two walls share, whose
+    tangent is ``n_1 x n_2`` (``wall_normals`` (2, 3) at the junction): the one direction
+    the vertex can move in while it stays on both (the stated law of a junction; its
+    convergence with the edge length is measured in docs/lamella.md)."""
+    t = np.cross(wall_normals[0], wall_normals[1])
+    t = t / np.linalg.norm(t)
+    return float(np.mean(neighbour_velocities, axis=0) @ t) * t

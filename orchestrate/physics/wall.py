@@ -6,7 +6,13 @@ SPB vertices lie. Two kinds:
 * :class:`Plane` ``y = offset`` (the glass plate's face ``y = t/2``; label ``plate``),
   with the film on ``y > offset``;
 * :class:`Cylinder` ``(x - offset)^2 + y^2 = radius^2`` (a rod parallel to the axis
-  ``z``, displaced by ``offset`` along ``x``; label ``rod``), with the film outside.
+  ``z``, displaced by ``offset`` along ``x``; label ``rod``), with the film outside;
+* :class:`UprightCylinder` ``(x - x0)^2 + (z - z0)^2 = radius^2`` (a pillar standing on
+  the plate, its axis along ``y``; label ``pillar``), with the film outside.
+
+A film may meet several walls at once (a plate and a pillar on it): each SPB chain lies
+on one of them, and Evolver holds each wall's SPB with the wall's own procedures
+(``fix``, ``unfix``; ``hold`` and ``release`` for a one-sided wall).
 
 What the SPB code needs of a wall, per point on it: the unit normal ``n_w`` pointing
 into the film's side; the projection of a nearby point onto the wall; the signed
@@ -46,6 +52,15 @@ class Wall(Protocol):
     holds_axis: bool
     #: the procedures of the SPB on this wall (``evolver/<file>``), read after film.cmd
     commands: str
+    #: the procedures (of ``commands`` or the datafile) that hold the wall's SPB vertices
+    #: fixed and free them
+    fix: str
+    unfix: str
+    #: a one-sided wall's datafile procedures: put the free elements on the one-sided
+    #: twin (at load and after a remesh), and lift the vertices touching the face a hair
+    #: off it before a Newton sweep ("" for a wall that is not one-sided)
+    hold: str
+    release: str
 
     def normal(self, points: np.ndarray) -> np.ndarray: ...
     def flatten(self, points: np.ndarray) -> np.ndarray: ...
@@ -75,6 +90,10 @@ class Plane:
     one_sided: bool = True
     holds_axis: bool = True
     commands: str = "spb.cmd"
+    fix: str = "fix_spb"
+    unfix: str = "unfix_spb"
+    hold: str = "hold_above_plate"
+    release: str = "release_plate"
 
     def normal(self, points: np.ndarray) -> np.ndarray:
         """Unit normal into the film's side at each point: ``e_y``, (k, 3)."""
@@ -140,6 +159,10 @@ class Cylinder:
     one_sided: bool = False
     holds_axis: bool = False
     commands: str = "rod.cmd"
+    fix: str = "fix_spb"
+    unfix: str = "unfix_spb"
+    hold: str = ""
+    release: str = ""
 
     def _radial(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         p = np.asarray(points, float)
@@ -196,4 +219,79 @@ class Cylinder:
 
     def band_top(self, band: float) -> float | None:
         """None: no band of finer edges (the rod's SPB is resolved by ``edge_max``)."""
+        return None
+
+
+@dataclass(frozen=True)
+class UprightCylinder:
+    """A pillar ``(x - x0)^2 + (z - z0)^2 = radius^2`` standing on the plate, its axis
+    along ``y``; the film is outside it. Its SPB is a curve on the cylinder; ``unroll``
+    maps it to ``(radius phi, y)`` with ``phi = atan2(x - x0, z0 - z)`` the angle from
+    the upstream generator (``phi = 0`` at ``z = z0 - radius``, ``pi`` downstream)."""
+
+    radius: float
+    x0: float = 0.0
+    z0: float = 0.0
+    label: str = "pillar"
+    axes: str = "xyz"
+    one_sided: bool = True
+    holds_axis: bool = False
+    commands: str = "pillar.cmd"
+    fix: str = "fix_pillar"
+    unfix: str = "unfix_pillar"
+    hold: str = "hold_outside_pillar"
+    release: str = "release_pillar"
+
+    def _radial(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        p = np.asarray(points, float)
+        d = np.stack([p[:, 0] - self.x0, np.zeros(len(p)), p[:, 2] - self.z0], axis=1)
+        return d, np.linalg.norm(d, axis=1)
+
+    def normal(self, points: np.ndarray) -> np.ndarray:
+        """Unit outward radial normal (in the ``xz`` plane) at each point, (k, 3)."""
+        d, r = self._radial(points)
+        return d / r[:, None]
+
+    def flatten(self, points: np.ndarray) -> np.ndarray:
+        """The points themselves: tangents are differenced in 3D, then made tangential."""
+        return np.array(points, float)
+
+    def tangential(self, vectors: np.ndarray, points: np.ndarray) -> np.ndarray:
+        n = self.normal(points)
+        v = np.array(vectors, float)
+        return v - np.einsum("ij,ij->i", v, n)[:, None] * n
+
+    def project(self, points: np.ndarray) -> np.ndarray:
+        """The nearest points on the cylinder (same ``y``, same azimuth)."""
+        d, r = self._radial(points)
+        p = np.array(points, float)
+        p[:, 0] = self.x0 + d[:, 0] * self.radius / r
+        p[:, 2] = self.z0 + d[:, 2] * self.radius / r
+        return p
+
+    def gap(self, points: np.ndarray) -> np.ndarray:
+        return self._radial(points)[1] - self.radius
+
+    def finish_tangents(self, t: np.ndarray, points: np.ndarray) -> np.ndarray:
+        return self.tangential(t, points)
+
+    def in_wall_normals(self, t: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """``N = e_r x T``: unit normals of the SPB within the cylinder's surface."""
+        return _unit(np.cross(self.normal(points), t))
+
+    def normal_part(self, force: np.ndarray, points: np.ndarray) -> np.ndarray:
+        return np.einsum("ij,ij->i", force, self.normal(points))
+
+    def move(self, points: np.ndarray, displacement: np.ndarray) -> np.ndarray:
+        """The tangential step projected radially back onto the surface."""
+        return self.project(points + self.tangential(displacement, points)) - points
+
+    def unroll(self, points: np.ndarray) -> np.ndarray:
+        """SPB points unrolled from the cylinder: ``(radius phi, y)``."""
+        p = np.asarray(points)
+        phi = np.arctan2(p[:, 0] - self.x0, self.z0 - p[:, 2])
+        return np.stack([self.radius * phi, p[:, 1]], axis=1)
+
+    def band_top(self, band: float) -> float | None:
+        """None: no band of finer edges (the pillar's SPB is resolved by ``edge_max``)."""
         return None

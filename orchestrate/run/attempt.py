@@ -82,6 +82,7 @@ class Attempt:
     clamped: int = 0  # SPB moves cut short at a mirror plane (the last move)
     health: Health = field(default_factory=Health)
     verdict: Verdict = Verdict(Outcome.ACCEPTED)
+    work: float = 0.0  # a gas body's pressure work int p dV over the step (area_norm units)
 
 
 class EventKind(Enum):
@@ -89,6 +90,8 @@ class EventKind(Enum):
     CUT = "cut"  # the film is cut elsewhere (a ribbon, a fold on a wall)
     WALL_CONTACT = "wall_contact"  # the film touches a wall: an SPB is born
     DETACHED = "detached"  # two SPBs collided and the film left a wall
+    DIVIDED = "divided"  # an arm of the film touched a mirror away from the wall: the
+    #                      film divides, leaving a film around the wall (lamella division)
     RECONNECTED = "reconnected"  # two sheets of the film touched and reconnected
     SETTLED = "settled"  # the film came to rest
     STOP = "stop"  # the system's end (or a limit) is reached

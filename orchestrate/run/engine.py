@@ -218,15 +218,15 @@ class Engine(Sessions):
         area_before = self.state.area_prev
         try:
             f.relax_plan = (plan.min_sweeps, plan.force_check)
-            result, predicted = self._substeps(plan)
+            result, predicted, work = self._substeps(plan)
             attempt = Attempt(plan, result, f.area_norm() - area_before, predicted,
-                              f.carried, f.clamped)
+                              f.carried, f.clamped, work=work)
             if not sc.health.enabled:
                 return attempt
             full = (self.state.step + 1) % sc.health.every == 0 or plan != Plan(plan.dt)
             attempt.health = f.health(full=full)
             check_step(attempt.health, attempt.area_change, predicted,
-                       f.relax_stats.residual, sc.relax.tolerance, sc.health)
+                       f.relax_stats.residual, sc.relax.tolerance, sc.health, work)
         except (ValueError, FloatingPointError, SpbError) as exc:
             # the film went bad in a way that broke the geometry code itself
             # (non-finite coordinates, a branching SPB): a failed step like any other
@@ -238,25 +238,30 @@ class Engine(Sessions):
         attempt.verdict = verdict(attempt.health)
         return attempt
 
-    def _substeps(self, plan: Plan) -> tuple[StepResult, float]:
-        """``plan.substeps`` integrator steps of ``dt / n``; returns the combined result
-        and the predicted area change: the dissipation ``-sum v cos(Psi) l`` integrated
-        over each substep by the trapezoidal rule on the relaxed films before and after."""
+    def _substeps(self, plan: Plan) -> tuple[StepResult, float, float]:
+        """``plan.substeps`` integrator steps of ``dt / n``; returns the combined result,
+        the predicted area change of the dissipation ``-sum v cos(Psi) l`` integrated
+        over each substep by the trapezoidal rule on the relaxed films before and after,
+        and the work of a gas body's pressure ``int p dV`` (0 without one), likewise."""
         n, dt = plan.substeps, plan.dt
-        predicted = total = 0.0
+        f = self.film
+        predicted = total = work = 0.0
         rejected = 0
         memory = self.state.memory
-        rate = -self.film.dissipation_rate() * self.film.scale
+        rate = -f.dissipation_rate() * f.scale
         for _ in range(n):
-            r = self.integrator.step(self.film, dt / n, memory)
+            f.clock, gas = self.state.tau + total, f.gas
+            r = self.integrator.step(f, dt / n, memory)
             memory = r.memory
-            after = -self.film.dissipation_rate() * self.film.scale
+            after = -f.dissipation_rate() * f.scale
             predicted += 0.5 * (rate + after) * r.dt
+            if f.gas_body is not None:
+                work += f.gas_body.work(gas, f.gas) * f.scale
             rate = after
             total += r.dt
             rejected += r.rejected
         return StepResult(total, r.dt_next, r.error, rejected, r.evaluations * n,
-                          memory), predicted
+                          memory), predicted, work
 
     def mend(self, attempt: Attempt, event: Event) -> None:
         """The step stands and ``event`` changes the film's topology, so it cannot be

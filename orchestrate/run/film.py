@@ -8,9 +8,10 @@ keep the mesh fit (:mod:`orchestrate.physics.remesh`); keep a snapshot of itself
 Evolver and go back to it (:meth:`Film.snapshot`, :meth:`Film.restore`). What the film
 asks of the wall it lies on is :class:`orchestrate.physics.wall.Wall`'s, and of the
 system it belongs to (which SPB vertices move) the system's ``moving``; the counters it
-carries between steps are the run state's (``LoopState.steps_since_check``). Lengths in
-``R``, speeds in ``v0``, times in ``R/v0``; areas in ``R^2`` for the stored part of the
-film.
+carries between steps are the run state's (``LoopState.steps_since_check``). A film may
+lie on several walls (each SPB chain on one, :mod:`.topology`) and have a gas body
+behind it (a declared drive, :mod:`.gas`). Lengths in ``R`` (the scene's length unit),
+speeds in ``v0``, times in ``R/v0``; areas in ``R^2`` for the stored part of the film.
 """
 
 from __future__ import annotations
@@ -24,52 +25,22 @@ from typing import Callable
 import numpy as np
 
 from orchestrate.physics import plate_contact
-from orchestrate.physics.contact import ContactAngles, contact_angles, spb_fans
+from orchestrate.physics.contact import ContactAngles, angles_from_force, area_gradient
 from orchestrate.physics.health import Health, check
 from orchestrate.physics.measure import area_scale
 from orchestrate.physics.mesh import Mesh, clamp_to_mirrors, facet_angles
+from orchestrate.physics.pressure_contact import volume_gradient
 from orchestrate.physics.remesh import (RemeshCounts, carry_along, local_edge_length,
                                 needs_remesh, place_new_spb_vertices)
-from orchestrate.physics.wall import Wall
+from orchestrate.physics.spb import SpbChain
+from orchestrate.run.gas import GasBody
 from orchestrate.run.state import LoopState
+from orchestrate.run.topology import Topology
 from orchestrate.scene import Scene
-from orchestrate.physics.spb import SpbChain, spb_chains
 from orchestrate.evolver.session import Session
 from orchestrate.evolver.surface import Surface
 
 log = logging.getLogger(__name__)
-
-
-@dataclass
-class Topology:
-    """What a step needs of the film that depends on its topology alone, kept from one
-    whole export to the next (a positions-only export shares the ``faces`` array)."""
-
-    faces: np.ndarray  # the key: the faces array of the whole export
-    chains: list[SpbChain]
-    fans: np.ndarray  # facets touching an SPB vertex (contact angles)
-    movable: np.ndarray  # mesh indices of the SPB vertices that move
-    where: np.ndarray  # (chain, position in chain) of each
-    flat: np.ndarray  # position of each in the chains laid end to end
-    spb: np.ndarray  # mesh indices of every SPB vertex, chain after chain
-    masks: list[np.ndarray]  # per chain: its movable vertices
-
-    @classmethod
-    def of(cls, mesh: Mesh, label: str,
-           moving: Callable[[SpbChain], np.ndarray]) -> "Topology":
-        """``label``: the wall's constraint name; ``moving(chain)``: mask over the
-        chain's vertices that the friction law moves."""
-        chains = spb_chains(mesh, label)
-        masks = [moving(ch) for ch in chains]
-        idx = [ch.vertices[m] for ch, m in zip(chains, masks)]
-        where = np.array([(c, i) for c, m in enumerate(masks) for i in np.flatnonzero(m)],
-                         int).reshape(-1, 2)
-        starts = np.cumsum([0] + [len(ch.vertices) for ch in chains])
-        return cls(mesh.faces, chains, spb_fans(mesh, chains),
-                   np.concatenate(idx) if idx else np.zeros(0, int),
-                   where, starts[where[:, 0]] + where[:, 1],
-                   np.concatenate([ch.vertices for ch in chains]) if chains
-                   else np.zeros(0, int), masks)
 
 
 @dataclass
@@ -82,10 +53,12 @@ class RelaxStats:
 @dataclass(frozen=True)
 class Snapshot:
     """A film a step started from: its positions are kept in Evolver (``save_film``),
-    its mesh as Python read it. Valid while the topology is unchanged."""
+    its mesh as Python read it, its gas's ``(volume, p_E)``. Valid while the topology is
+    unchanged."""
 
     mesh: Mesh
     area_norm: float
+    gas: tuple[float, float] = (0.0, 0.0)
 
 
 def all_movable(chain: SpbChain, mesh: Mesh) -> np.ndarray:
@@ -100,17 +73,26 @@ class Film:
     """
 
     def __init__(self, scene: Scene, session: Session, state: LoopState | None = None,
-                 moving: Callable[[SpbChain, Mesh], np.ndarray] = all_movable):
+                 moving: Callable[[SpbChain, Mesh], np.ndarray] = all_movable,
+                 scale: float | None = None, gas: GasBody | None = None):
         """``state``: the run's state (its relaxation cadence, a fresh one for a static
         solve); ``moving(chain, mesh)``: the mask of the chain's vertices that the
-        friction law moves (the system's)."""
+        friction law moves (the system's); ``scale``: the system's stored-area to
+        ``area_norm`` factor (default the ring films'); ``gas``: the gas body of a
+        declared drive (the system's), None without one."""
         self.scene = scene
         self.session = session
         self.state = state if state is not None else LoopState()
         self.moving = moving
         #: stored film's area (R^2) -> whole film's area over pi R^2 (2 pi R^2 without plate)
-        self.scale = area_scale(scene.symmetry.mirrors, scene.wall is not None)
-        self.wall = scene.wall
+        self.scale = area_scale(scene.symmetry.mirrors, scene.wall is not None) \
+            if scale is None else scale
+        self.walls = scene.walls
+        self.wall = self.walls[0] if self.walls else None  # the first (the plate)
+        self.mirrors = scene.mirror_planes
+        self.gas_body = gas
+        self.gas: tuple[float, float] = (0.0, 0.0)  # (volume, p_E) of the relaxed film
+        self.clock = 0.0  # the time (R/v0) of the film a move starts from: the step's
         self.law = scene.friction.law if scene.friction else None
         self.mesh: Mesh
         self.chains: list[SpbChain] = []
@@ -139,18 +121,34 @@ class Film:
         return self._area[1]
 
     # -- reading the film -----------------------------------------------------------
-    def refresh(self, mesh: Mesh | None = None) -> None:
+    def refresh(self, mesh: Mesh | None = None, gas: tuple[float, float] | None = None) -> None:
         """Export the mesh (or take ``mesh``, just exported) and recompute SPB chains
-        and contact angles."""
+        and contact angles; with a gas body, read its volume and pressure (or take
+        ``gas``, the film's own)."""
         self.mesh = mesh if mesh is not None else self.surface.export()
         if not np.isfinite(self.mesh.points).all():
             raise ValueError("the film has non-finite vertex coordinates")
+        if self.gas_body is not None:
+            self.gas = gas if gas is not None else self.surface.gas()
         if self.topology is None or self.topology.faces is not self.mesh.faces:
-            label = self.wall.label if self.wall is not None else "plate"
-            self.topology = Topology.of(self.mesh, label,
-                                        lambda chain: self.moving(chain, self.mesh))
+            self.topology = Topology.of(self.mesh, self.walls,
+                                        lambda chain: self.moving(chain, self.mesh),
+                                        self.mirrors)
         self.chains = self.topology.chains
-        self.contacts = contact_angles(self.mesh, self.chains, self.wall, self.topology.fans)
+        self.contacts = self._contact_angles()
+
+    def _contact_angles(self) -> list[ContactAngles]:
+        """``cos Psi`` along every chain, on its own wall, from the force the film exerts
+        on its vertices: ``-grad A``, or ``-grad (A - p V)`` with a gas body."""
+        top, points = self.topology, self.mesh.points
+        if not self.chains:
+            return []
+        force = -area_gradient(points, top.fans)  # the ring films' contact.contact_angles
+        if self.gas_body is not None:
+            force = force + self.gas[1] * self.gas_body.sign * volume_gradient(points, top.fans)
+        return [ca for k, members in top.groups for ca in angles_from_force(
+            self.mesh, [self.chains[c] for c in members], force,
+            self.walls[k] if self.walls else None, self.mirrors)]
 
     def movable(self) -> tuple[np.ndarray, np.ndarray]:
         """Mesh indices of the SPB vertices that move (the system's ``moving``), and
@@ -173,6 +171,8 @@ class Film:
             if len(idx) else np.zeros((0, 3))
         speed = np.array([self.law.speed(c) for c in cos])
         vel = speed[:, None] * normal if len(idx) else np.zeros((0, 3))
+        if self.topology.junctions:
+            vel = self.topology.junction_velocities(self.walls, self.mesh.points, vel)
         return self.mesh.points[idx].copy(), vel, local_edge_length(self.mesh, idx)
 
     def cos_psi_all(self) -> np.ndarray:
@@ -191,7 +191,7 @@ class Film:
     def health(self, full: bool = True) -> Health:
         """The geometric health checks of the current film (scene ``[health]``)."""
         h = check(self.mesh, self.chains, self.cos_psi_all(), self.scene.health,
-                  self.wall, full=full)
+                  self.walls, full=full, mirrors=self.mirrors)
         touch = self.plate_contacts()
         h.plate_contacts = touch.count
         if len(touch.away):
@@ -233,26 +233,34 @@ class Film:
         return whole
 
     # -- moving it ------------------------------------------------------------------
-    def move_spb(self, targets: np.ndarray) -> None:
-        """Move the moving SPB vertices to ``targets`` (within their wall), carry the
-        nearby free vertices along, relax, refresh."""
+    def move_spb(self, targets: np.ndarray, elapsed: float | None = None) -> None:
+        """Move the moving SPB vertices to ``targets`` (within their walls), carry the
+        nearby free vertices along, relax, refresh. ``elapsed``: the time from the step's
+        start (``clock``) of the film moved to, which a flux's volume follows (None:
+        the volume stays)."""
         idx, _ = self.movable()
         disp = targets - self.mesh.points[idx]
-        disp = self.wall.move(self.mesh.points[idx], disp)  # within the wall
-        self.clamped = clamp_to_mirrors(self.mesh, idx, disp)
+        disp = self.wall.move(self.mesh.points[idx], disp) if len(self.walls) < 2 else \
+            self.topology.within_walls(self.walls, self.mesh.points, disp)
+        self.clamped = clamp_to_mirrors(self.mesh, idx, disp, self.mirrors)
         all_spb = self.topology.spb
         all_disp = np.zeros((len(all_spb), 3))
         all_disp[self.topology.flat] = disp
-        carry = carry_along(self.mesh, all_spb, all_disp, self.scene.mesh.carry_length)
+        mesh_spec = self.scene.mesh
+        carry = carry_along(self.mesh, all_spb, all_disp, mesh_spec.carry_length,
+                            mesh_spec.carry == "rigid", self.mirrors)
         self.carried = len(carry.index)
         m = self.mesh
-        self.surface.set_positions(m.ids[idx], m.points[idx] + disp, axes=self.wall.axes,
-                                   defer=True)
+        axes = self.wall.axes if len(self.walls) < 2 else "xyz"
+        self.surface.set_positions(m.ids[idx], m.points[idx] + disp, axes=axes, defer=True)
         if len(carry.index):
             # the carried displacements are multiples of the SPB's, within the wall's axes
             self.surface.set_positions(m.ids[carry.index],
                                        m.points[carry.index] + carry.displacement,
-                                       axes=self.wall.axes, defer=True)
+                                       axes=axes, defer=True)
+        gas = self.gas_body
+        if gas is not None and gas.flux and elapsed is not None:
+            self.surface.set_gas_volume(gas.volume_at(self.clock + elapsed))
         sweeps, check = self.relax_plan
         # sends the moves, the sweep and the export as one batch
         self.relax(force_check=check, min_sweeps=sweeps)
@@ -261,16 +269,18 @@ class Film:
         """Keep the film as it is now (in Evolver; sent with the next batch) to come
         back to with :meth:`restore`."""
         self.surface.save()
-        return Snapshot(self.mesh, self.area_norm())
+        return Snapshot(self.mesh, self.area_norm(), self.gas)
 
     def restore(self, snapshot: Snapshot) -> None:
         """Put every vertex back where it was at ``snapshot`` (same topology: within a
-        step); Python's view of the film is then the snapshot's."""
+        step); Python's view of the film is then the snapshot's (a flux's volume too)."""
         mesh = snapshot.mesh
         if len(mesh.points) != len(self.mesh.points) or (mesh.ids != self.mesh.ids).any():
             raise RuntimeError("cannot undo the step: the mesh changed topology")
+        if self.gas_body is not None and self.gas_body.flux:
+            self.surface.set_gas_volume(snapshot.gas[0])
         self.surface.restore(mesh)
-        self.refresh(mesh)
+        self.refresh(mesh, snapshot.gas if self.gas_body is not None else None)
 
     def relax(self, force_check: bool = False, min_sweeps: int = 1,
               counts_as_step: bool = True, first: str | None = None) -> RelaxStats:
@@ -307,6 +317,16 @@ class Film:
                     break
         self.relax_stats = RelaxStats(sweeps, residual, indefinite)
         return self.relax_stats
+
+    def _place_new_spb_vertices(self, old_spb: set[int]) -> None:
+        """SPB vertices added by refinement onto the smooth SPB, each chain on its wall."""
+        for k, members in self.topology.groups:
+            wall = self.walls[k]
+            idx, where = place_new_spb_vertices(self.mesh, [self.chains[c] for c in members],
+                                                old_spb)
+            if len(idx):
+                self.surface.set_positions(self.mesh.ids[idx], wall.project(where),
+                                           axes=wall.axes)
 
     def plate_contacts(self) -> plate_contact.Contacts:
         """The free vertices in contact with a one-sided wall's face (the plate), by
@@ -377,10 +397,7 @@ class Film:
                 s.fix_plate(not spb_free)
                 if refined:
                     self.refresh()
-                    idx, where = place_new_spb_vertices(self.mesh, self.chains, old_spb)
-                    if len(idx):
-                        s.set_positions(self.mesh.ids[idx], self.wall.project(where),
-                                        axes=self.wall.axes)
+                    self._place_new_spb_vertices(old_spb)
         swapped = averaged = 0
         if refined or deleted or facet_angles(self.mesh).min() < m.smooth_angle_deg:
             swapped, averaged = s.smooth(average=True)

@@ -62,8 +62,10 @@ class SpbSystem(Protocol):
     def spb_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(positions (k,3), velocities (k,3) in v0, shortest edge at each (k,))."""
 
-    def move_spb(self, targets: np.ndarray) -> None:
-        """Move the movable SPB vertices to ``targets`` and relax the film."""
+    def move_spb(self, targets: np.ndarray, elapsed: float | None = None) -> None:
+        """Move the movable SPB vertices to ``targets`` and relax the film; ``elapsed``:
+        the time from the step's start of the film moved to (``dt`` for a step, 0 back
+        to its start), which a drive that depends on time (a flux) follows."""
 
     def stiffness(self) -> float:
         """Largest decay rate of an SPB wiggle on this mesh (1/time): see dynamics."""
@@ -137,7 +139,7 @@ class Euler(Integrator):
 
     def step(self, system: SpbSystem, dt: float, memory: Memory | None = None) -> StepResult:
         x, v, _ = system.spb_state()
-        system.move_spb(x + dt * v)
+        system.move_spb(x + dt * v, dt)
         return StepResult(dt, self.dt, math.nan, 0, 1)
 
 
@@ -146,9 +148,9 @@ class Heun(Integrator):
 
     def _attempt(self, system: SpbSystem, dt: float) -> tuple[np.ndarray, float]:
         x, v, _ = system.spb_state()
-        system.move_spb(x + dt * v)
+        system.move_spb(x + dt * v, dt)
         _, v_star, _ = system.spb_state()
-        system.move_spb(x + 0.5 * dt * (v + v_star))
+        system.move_spb(x + 0.5 * dt * (v + v_star), dt)
         err = 0.5 * dt * float(np.max(np.linalg.norm(v_star - v, axis=1))) if len(v) else 0.0
         return x, err
 
@@ -175,7 +177,7 @@ class Adaptive(Heun):
                 return StepResult(dt, max(self.dt_min, min(self.dt_max, dt * factor)), err,
                                   rejected, evaluations)
             rejected += 1
-            system.move_spb(x)  # back to the start of the step, relaxed
+            system.move_spb(x, 0.0)  # back to the start of the step, relaxed
             evaluations += 1
             dt = max(self.dt_min, dt * factor)
 
@@ -240,7 +242,7 @@ class AdamsBashforth(Integrator):
                 target = x + dt * ((1.0 + 0.5 * r) * v - (0.5 * r) * prev)
             else:
                 target = x + dt * v
-            system.move_spb(target)
+            system.move_spb(target, dt)
             evaluations += 1
             x_new, v_new, _ = system.spb_state()
             if len(v):
@@ -257,7 +259,7 @@ class AdamsBashforth(Integrator):
                 return StepResult(dt, max(self.dt_min, min(self.dt_max, dt * factor)), err,
                                   rejected, evaluations, Memory(x_new, v, v_new, dt))
             rejected += 1
-            system.move_spb(x)  # back to the start of the step, relaxed
+            system.move_spb(x, 0.0)  # back to the start of the step, relaxed
             evaluations += 1
             dt = max(self.dt_min, dt * factor)
 

@@ -85,7 +85,8 @@ class Records:
             "clamped": attempt.clamped if attempt else f.clamped,
             "rejected": result.rejected if result else 0,
             "area_change": attempt.area_change if attempt else math.nan,
-            "area_change_predicted": attempt.predicted if attempt else math.nan,
+            "area_change_predicted": (attempt.predicted + attempt.work if attempt.work
+                                      else attempt.predicted) if attempt else math.nan,
             "wall_s": state.wall_s})
         if health is None:
             row.update(health="ok", remedies=remedies)

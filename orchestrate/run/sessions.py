@@ -38,7 +38,7 @@ class Sessions:
     def __init__(self, system: System, rundir: RunDir, hooks: tuple = ()):
         self.system, self.rd, self.hooks = system, rundir, tuple(hooks)
         scene = system.scene
-        self.state = LoopState(labels=scene.domain.labels, dt=scene.time.dt,
+        self.state = LoopState(labels=system.labels(), dt=scene.time.dt,
                                system=system.State())
         self.session: Session | None = None
         self.film: Film | None = None
@@ -77,9 +77,10 @@ class Sessions:
         integrator's memory belongs to (a checkpoint's)."""
         self.close_session()
         sc = self.scene
+        gas = self.system.gas_body()
         self.session = Session(datafile, self.state.labels, self.rd.file(fmt.EVOLVER_LOG),
                                timeout=sc.relax.timeout, factorisation=sc.relax.factorisation,
-                               wall=sc.wall)
+                               wall=sc.walls, body=gas is not None)
         if adopt is not None:
             keys = self.system.datafile_parameters
             values = read_geometry(self.session.surface, keys)
@@ -87,7 +88,8 @@ class Sessions:
                 sc, values, adopt, f"{datafile} (rendered from the scene)", keys)
             self.system.adopted(self.session.surface)
         self.session.surface.fix_plate(spb_fixed)
-        self.film = Film(self.scene, self.session, self.state, self.system.moving)
+        self.film = Film(self.scene, self.session, self.state, self.system.moving,
+                         self.system.area_scale(), gas)
         if not keep_memory:
             self.state.memory = None  # a multistep memory belongs to the film it came from
 

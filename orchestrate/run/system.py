@@ -8,7 +8,8 @@ whether mesh maintenance refines near the SPB, its records, and what happened af
 step (:class:`orchestrate.run.attempt.Event`: a pinch, a cut, a stop).
 
 A static system (``dynamic = False``) implements :meth:`System.solve` instead: one
-solve into the run directory. Lengths in ``R``, times in ``R/v0``.
+solve into the run directory. Lengths in the scene's length unit ``L`` (``R``, or a
+cell's gap ``h``), times in ``L/v0``.
 """
 
 from __future__ import annotations
@@ -21,9 +22,11 @@ import numpy as np
 from analysis import runformat as fmt
 from orchestrate.evolver.render import render_scene
 from orchestrate.evolver.surface import Surface
+from orchestrate.physics.measure import area_scale
 from orchestrate.physics.mesh import Mesh
 from orchestrate.physics.spb import SpbChain
 from orchestrate.run.attempt import Attempt, Event
+from orchestrate.run.gas import GasBody
 from orchestrate.run.state import LoopState, SystemState
 from orchestrate.scene import Scene
 
@@ -56,6 +59,11 @@ class System:
     def __init__(self, scene: Scene):
         self.scene = scene
 
+    @property
+    def time_word(self) -> str:
+        """The time unit in words, for messages: ``R/v0``, or ``h/v0`` in a cell."""
+        return f"{self.scene.length_symbol}/v0"
+
     # -- the start ------------------------------------------------------------------
     def initial_datafile(self) -> str:
         """The rendered datafile of the initial film (what ``render`` writes)."""
@@ -77,6 +85,21 @@ class System:
     def prepare(self, film: "Film", state: LoopState) -> None:
         """Bring the loaded film to step 0 (default: relax it with the SPB held)."""
         film.relax(force_check=True, min_sweeps=2)
+
+    def labels(self) -> tuple[str, ...]:
+        """The constraints its film's datafile declares, in export order (default: the
+        ring films' domain's)."""
+        return self.scene.domain.labels
+
+    def area_scale(self) -> float:
+        """The factor turning the stored film's area into ``area_norm`` (default the ring
+        films': the whole film over ``pi R^2``, ``2 pi R^2`` without a plate)."""
+        return area_scale(self.scene.symmetry.mirrors, self.scene.wall is not None)
+
+    def gas_body(self) -> GasBody | None:
+        """The gas body of the scene's drive, or None (no drive: no body, no volume, no
+        pressure work; the default)."""
+        return None
 
     # -- the film during the run ----------------------------------------------------
     def moving(self, chain: SpbChain, mesh: Mesh) -> np.ndarray:
@@ -108,7 +131,7 @@ class System:
         st = self.scene.stop
         if state.tau >= st.t_max * (1 - 1e-12):
             return Event(EventKind.STOP, ending="stopped",
-                         status=f"stopped at t_max = {st.t_max} R/v0")
+                         status=f"stopped at t_max = {st.t_max} {self.time_word}")
         if state.step >= st.max_steps:
             return Event(EventKind.STOP, ending="stopped",
                          status=f"stopped at max_steps = {st.max_steps}")

@@ -9,7 +9,10 @@ repeating along ``x`` with the period ``W``; the pillar's axis is on the mirror 
 
 Each key carries what it expects and its range (``_f``, read by the generic reader of
 :mod:`orchestrate.scene.load`); :func:`check_cell` holds the facts between sections,
-each reported against the key at fault.
+each reported against the key at fault. The cell brings its walls (``wall()``: the
+plate ``y = 0`` of the cell, the pillar's surface) and its mirror planes
+(``Cell.mirrors``: mid-gap ``y = h/2``, ``x = 0``, ``x = W/2``) to the scene, as the
+other wall sections do; ``Cell.gap`` is the length unit (``length_unit``).
 """
 
 from __future__ import annotations
@@ -18,7 +21,10 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from orchestrate.physics.hele_shaw_mesh import cell_mirrors
 from orchestrate.physics.lamella import BLOW_THROUGH, QuarterArc
+from orchestrate.physics.mesh import MirrorPlane
+from orchestrate.physics.wall import Plane, UprightCylinder, Wall
 from orchestrate.scene.fields import SceneError, _f, _positive, _within
 
 #: The drives a scene may declare (``drive.kind``).
@@ -36,6 +42,20 @@ class Cell:
                       lambda w: 0 < w <= 100)
     start: float = _f(1.0, "a finite number (z/h of the flat lamella at the start)",
                       math.isfinite)
+
+    @property
+    def length_unit(self) -> float:
+        """``h`` in the user's length unit: every length of the run is in it."""
+        return self.gap
+
+    def wall(self) -> Wall:
+        """The plate ``y = 0`` (lengths in ``h``), which carries the lamella's SPB; the
+        plate ``y = h`` is its mirror image across mid-gap."""
+        return Plane(0.0)
+
+    def mirrors(self) -> dict[str, MirrorPlane]:
+        """The cell's mirror planes (mid-gap, ``x = 0``, ``x = W/2``), in ``h``."""
+        return cell_mirrors(self.width)
 
 
 @dataclass(frozen=True)
@@ -63,6 +83,10 @@ class Pillar:
     radius: float = _f(0.5, "a positive number (a/h), below width/2", _positive)
     position: float = _f(3.0, "a finite number (z/h of the pillar's axis), downstream of "
                               "the starting lamella", math.isfinite)
+
+    def wall(self) -> Wall:
+        """The pillar's surface, on which its SPB lies once the film touches it."""
+        return UprightCylinder(self.radius, 0.0, self.position)
 
 
 def check_cell(path: Path | str, cell: Cell | None, drive: Drive | None,

@@ -162,9 +162,10 @@ def check(scene: Scene, data: dict) -> None:
     if several and not f.gamma:
         raise SceneError(p, "friction.gamma", f"gamma (N/m) and eta (Pa s) with {what}: the "
                                               "law is in Ca = eta v / gamma and they set v0")
-    if several and "ring_radius" not in data.get("geometry", {}):
-        raise SceneError(p, "geometry.ring_radius", f"the ring radius in metres with {what} "
-                                                    "(times are then in seconds)")
+    section, key = scene.length_key.split(".")
+    if several and key not in data.get(section, {}):
+        raise SceneError(p, scene.length_key, f"the length unit in metres with {what} (times are "
+                                          "then in seconds)")
 
 
 def toml_table(friction: Friction) -> dict[str, Any]:

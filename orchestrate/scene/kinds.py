@@ -2,9 +2,10 @@
 
 The scene layer's half of a system (the other half, what runs it, is its module in
 :mod:`orchestrate.systems`). A kind is one :class:`Kind` in :data:`KINDS`: the section
-that only it may declare (``[rod]`` for ``ring_rod``, ``[frame]`` for ``frame``), the
-template its film renders with, and the contradictions it refuses, each reported against
-the key at fault. Lengths in ``R``.
+that only it may declare (``[rod]`` for ``ring_rod``, ``[frame]`` for ``frame``,
+``[cell]`` for ``hele_shaw``), the template its film renders with, the contradictions it
+refuses, each reported against the key at fault, and the size of its mesh (for the size
+guard, :mod:`orchestrate.scene.limits`). Lengths in the scene's length unit.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from pathlib import Path
 from typing import Callable
 
 from orchestrate.physics.catenoid import catenoid
+from orchestrate.physics.hele_shaw_mesh import grid_counts
 from orchestrate.physics.ring_rod import existence_limit, exists
 from orchestrate.scene.sections import GEOMETRY_KINDS, Scene, SceneError
 
@@ -27,6 +29,10 @@ class Kind:
     section: str
     template: Callable[[Scene], str]
     check: Callable[[Scene], None]
+    #: (vertices of the initial mesh, vertices mesh maintenance will keep) of the stored
+    #: film, estimated from the scene alone (None: the ring films' estimate,
+    #: :func:`orchestrate.scene.limits.estimate_vertices`)
+    vertices: Callable[[Scene], tuple[int, int]] | None = None
 
 
 def _catenoid(s: Scene) -> None:
@@ -102,11 +108,45 @@ def _frame(s: Scene) -> None:
         raise SceneError(p, "frame.contour", "an existing CSV file", str(source))
 
 
+def _hele_shaw(s: Scene) -> None:
+    """A lamella in a cell: its plates and mirrors are the cell's (no [plate], no
+    [symmetry] mirrors), no stretch, and a friction law (the lamella moves only by it;
+    [cell], [drive] and [pillar] among themselves: :func:`orchestrate.scene.cell.
+    check_cell`, run for every scene)."""
+    p = s.path
+    if s.geometry.start == "exact_catenoid":
+        _exact_start_refused(s)
+    if s.plate is not None:
+        raise SceneError(p, "plate", 'no [plate] with geometry.kind = "hele_shaw" (the '
+                                     "cell's plates y = 0 and y = h are its walls)")
+    if s.symmetry.mirrors:
+        raise SceneError(p, "symmetry.mirrors", "[] for a hele_shaw cell (its mirrors are "
+                                                "the cell's: mid-gap, x = 0, x = W/2)",
+                         list(s.symmetry.mirrors))
+    if s.stretch.factor:
+        raise SceneError(p, "stretch.factor", "0 for a hele_shaw cell (no stretch: a drive "
+                                              "pushes the lamella)", s.stretch.factor)
+    if s.friction is None:
+        raise SceneError(p, "[friction]", "a friction law for a hele_shaw cell (its lamella "
+                                          "moves by it; there is no static solve)")
+
+
+def _cell_vertices(s: Scene) -> tuple[int, int]:
+    """The quarter lamella's lattice, and what maintenance keeps on an area up to twice
+    the flat lamella's (the arc at most pi/2 of it, the film beside a pillar more)."""
+    c, m = s.cell, s.mesh
+    nx, ny = grid_counts(c.width, 1.0, m.edge)
+    initial = (nx + 2) * (ny + 1)
+    during = int(4 * 2 * (c.width / 4) / m.edge_max ** 2)
+    return initial, max(initial, during)
+
+
 KINDS: dict[str, Kind] = {k.name: k for k in (
     Kind("catenoid", "", lambda s: "hemicatenoid.fe.j2" if s.plate is not None
          else "catenoid.fe.j2", _catenoid),
     Kind("ring_rod", "rod", lambda s: "ring_rod.fe.j2", _ring_rod),
     Kind("frame", "frame", lambda s: "hemicatenoid.fe.j2", _frame),
+    Kind("hele_shaw", "cell", lambda s: "hele_shaw.fe.j2", _hele_shaw, _cell_vertices),
 )}
 assert tuple(KINDS) == GEOMETRY_KINDS, "scene.sections.GEOMETRY_KINDS lists the kinds here"
 

@@ -18,6 +18,7 @@ from pathlib import Path
 
 from orchestrate.physics.catenoid import catenoid
 from orchestrate.physics.mesh import catenoid_mesh_size
+from orchestrate.scene.kinds import KINDS
 from orchestrate.scene.sections import Scene, SceneError
 
 #: Longest name, in bytes of UTF-8: a case directory ``<sweep>-<case>`` must stay a
@@ -67,9 +68,13 @@ def stored_area(scene: Scene) -> float:
 
 def estimate_vertices(scene: Scene) -> tuple[int, int]:
     """(vertices of the initial mesh, vertices mesh maintenance will keep) of the stored
-    film. A mesh with edges up to ``h`` holds about ``4 A / h^2`` vertices on an area
+    film: the kind's own estimate (:class:`orchestrate.scene.kinds.Kind`), else the ring
+    films'. A mesh with edges up to ``h`` holds about ``4 A / h^2`` vertices on an area
     ``A``; near the SPB (a band ``mesh.spb_band`` high along an SPB about as long as
     the ring's half-separation plus the neck) edges go down to ``mesh.spb_edge_max``."""
+    own = KINDS[scene.geometry.kind].vertices
+    if own is not None:
+        return own(scene)
     g, m = scene.geometry, scene.mesh
     shape = catenoid(g.half_separation, g.branch)
     initial = catenoid_mesh_size(shape, scene.domain, m.edge, m.z_grading)

@@ -21,6 +21,7 @@ from orchestrate.files import text_file_problem
 from orchestrate.paths import templates_dir
 from analysis.kernel.friction import parse_exponent
 from orchestrate.scene import friction, kinds
+from orchestrate.scene.cell import check_cell
 from orchestrate.scene.limits import check_name, check_size, plain_name_problem
 from orchestrate.scene.sections import (SECTIONS, TOP_KEYS, V0_RANGE, Friction, Scene,
                                         SceneError)
@@ -202,9 +203,10 @@ def _check_combinations(s: Scene, data: dict[str, Any]) -> None:
     if s.friction is not None:
         friction.check(s, data)
         if s.wall is None:
-            raise SceneError(p, "friction", "a [plate] section (or, for a ring_rod, a [rod]): "
-                                            "friction acts on the SPB, and without a wall "
-                                            "there is none")
+            raise SceneError(p, "friction", "a [plate] section (or, for a ring_rod, a [rod]; "
+                                            "for a hele_shaw, a [cell]): friction acts on "
+                                            "the SPB, and without a wall there is none")
+    check_cell(p, s.cell, s.drive, s.pillar, s.friction is not None)
     kinds.check(s)
     if s.template:
         why = plain_name_problem(s.template)

@@ -25,12 +25,15 @@ from analysis.kernel.catenoid import A_C
 from orchestrate.physics.catenoid import D_CRITICAL
 from analysis.kernel.friction import (MAX_EXPONENT, MIN_EXPONENT, FrictionLaw, PowerLaw,
                                           TableLaw, law_from_terms, v0_from_physics)
-from orchestrate.physics.mesh import Domain
+from orchestrate.physics.mesh import MIRRORS, Domain, MirrorPlane
 from orchestrate.physics.wall import Cylinder, Plane, Wall
+from orchestrate.scene.cell import Cell, Drive, Pillar
 from orchestrate.scene.fields import SceneError, _f, _nonneg, _positive, _within
+from orchestrate.scene.numerics import HealthChecks, MeshSpec, Relax, TimeStepping
 from orchestrate.scene.separation import Separation
 
-__all__ = ["SceneError", "SECTIONS", "TOP_KEYS", "Scene", "Separation"]
+__all__ = ["SceneError", "SECTIONS", "TOP_KEYS", "Scene", "Separation", "MeshSpec",
+           "TimeStepping", "Relax", "HealthChecks"]
 
 
 #: Speed scale v0 and ring radius R: any unit, but times are written in R/v0, which
@@ -43,8 +46,9 @@ class Geometry:
     """The rings and the starting film."""
 
     kind: str = _f("catenoid", '"catenoid" (two coaxial rings), "ring_rod" (a ring and a rod '
-                               'along its axis, [rod]) or "frame" (two half rings and a '
-                               'contour on the plate, [frame])',
+                               'along its axis, [rod]), "frame" (two half rings and a '
+                               'contour on the plate, [frame]) or "hele_shaw" (a lamella '
+                               'between two plates, [cell])',
                    lambda s: s in GEOMETRY_KINDS)
     ring_radius: float = _f(1.0, "a number in [1e-9, 1e9] (R, in your length unit; in "
                                  "metres when friction gives gamma, eta, prefactor)",
@@ -64,7 +68,7 @@ class Geometry:
 
 
 #: The geometries a scene may declare (``geometry.kind``).
-GEOMETRY_KINDS = ("catenoid", "ring_rod", "frame")
+GEOMETRY_KINDS = ("catenoid", "ring_rod", "frame", "hele_shaw")
 
 
 @dataclass(frozen=True)
@@ -191,106 +195,6 @@ class Friction:
 
 
 @dataclass(frozen=True)
-class MeshSpec:
-    """Initial mesh and the bounds mesh maintenance keeps edges within (in R)."""
-
-    edge: float = _f(0.05, "a number in (0, 0.25] (initial edge length, R)",
-                     lambda h: 0 < h <= 0.25)
-    edge_min: float = _f(0.004, "a positive number (R)", _positive)
-    edge_max: float = _f(0.06, "a positive number (R)", _positive)
-    z_grading: float = _f(1.0, "a number in [1, 4] (rows packed towards the neck)",
-                          lambda g: 1 <= g <= 4)
-    carry_length: float = _f(0.1, "a number >= 0 (R): free vertices this close to the SPB "
-                                  "move with it", _nonneg)
-    spb_edge_max: float = _f(0.0, "a number >= 0 (R): longest edge allowed within spb_band "
-                                  "of the plate face, near the SPB (0: edge_max)", _nonneg)
-    post_pinch_edge_min: float = _f(0.02, "a number >= 0 (R): edge_min after the pinch",
-                                    _nonneg)
-    spb_band: float = _f(0.1, "a number >= 0 (R): height above the plate face where "
-                              "spb_edge_max applies", _nonneg)
-    needle: float = _f(0.2, "a number in [0, 0.5): delete edges shorter than this fraction "
-                            "of the longest edge of their facets", lambda q: 0 <= q < 0.5)
-    smooth_angle_deg: float = _f(15.0, "a number in [0, 60): equiangulate and vertex-average "
-                                       "when a facet angle is below it (deg)",
-                                 lambda a: 0 <= a < 60)
-    remesh_every: int = _f(5, "an integer >= 0 (steps between mesh maintenance; 0 = never)",
-                           lambda k: k >= 0)
-    max_vertices: int = _f(50_000, "an integer in [100, 10000000]: the size guard; a scene "
-                                   "whose mesh is estimated larger is refused (Evolver needs "
-                                   "~2.5 kB per vertex, and a step costs more than linearly)",
-                           lambda k: 100 <= k <= 10_000_000)
-
-
-@dataclass(frozen=True)
-class TimeStepping:
-    """Time stepping of the SPB positions (times in R/v0)."""
-
-    integrator: str = _f("euler", '"euler", "heun", "adaptive", "ab2" or "euler_adaptive"',
-                         lambda s: s in ("euler", "heun", "adaptive", "ab2", "euler_adaptive"))
-    dt: float = _f(1e-3, "a positive number (R/v0)", _positive)
-    dt_min: float = _f(1e-6, "a number >= 1e-10 (R/v0; shorter steps move the SPB by "
-                             "less than 1e-10 R: the run would stand still)",
-                       lambda x: 1e-10 <= x < math.inf)
-    dt_max: float = _f(0.05, "a positive number (R/v0)", _positive)
-    error_tolerance: float = _f(1e-5, "a positive number (R): local error per step, adaptive",
-                                _positive)
-    max_move: float = _f(0.1, "a number in (0, 1]: largest SPB move per step, in local "
-                              "edge lengths (adaptive)", lambda x: 0 < x <= 1)
-
-
-@dataclass(frozen=True)
-class Relax:
-    """Relaxation to a minimal surface between steps (SPB held fixed)."""
-
-    method: str = _f("hessian", '"hessian", "hessian_seek", "g" or "cg"',
-                     lambda s: s in ("hessian", "hessian_seek", "g", "cg"))
-    factorisation: str = _f("ysmp", '"ysmp" or "min_degree" (how Evolver factors the '
-                                          'Hessian: the Yale sparse matrix package or its own '
-                                          'minimal-degree ordering)',
-                            lambda s: s in ("ysmp", "min_degree"))
-    tolerance: float = _f(1e-6, "a positive number: largest change of cos(Psi) between two "
-                                "relaxation sweeps", _positive)
-    max_iterations: int = _f(20, "an integer in [1, 1000] (sweeps per convergence check)",
-                             lambda k: 1 <= k <= 1000)
-    check_every: int = _f(10, "an integer >= 1 (steps between convergence checks)",
-                          lambda k: k >= 1)
-    g_steps: int = _f(20, "an integer in [1, 100000] (iterations per sweep for g / cg)",
-                      lambda k: 1 <= k <= 100_000)
-    timeout: float = _f(300.0, "a positive number (seconds Evolver may take for one command "
-                               "batch, loading included, before it is killed; at most a "
-                               "day)", _within(0.1, 86400.0))
-
-
-@dataclass(frozen=True)
-class HealthChecks:
-    """Per-step health checks and their thresholds (see orchestrate.physics.health)."""
-
-    enabled: bool = _f(True, "true or false (false: no checks, no remedies: the naive loop "
-                             "of the benchmarks)")
-    min_angle_deg: float = _f(1.0, "a number in [0, 60) (smallest facet angle allowed, deg)",
-                              lambda a: 0 <= a < 60)
-    skinny_deg: float = _f(10.0, "a number in (0, 60) (facets below this angle are counted)",
-                           lambda a: 0 < a < 60)
-    fold_deg: float = _f(120.0, "a number in (0, 180] (facet normals this far apart = folded)",
-                         lambda a: 0 < a <= 180)
-    constraint_tol: float = _f(1e-9, "a positive number (R)", _positive)
-    penetration_tol: float = _f(1e-3, "a positive number (R): how far a free vertex may dip "
-                                      "into a wall without a one-sided constraint (the "
-                                      "rod) before it is an error; through the plate "
-                                      "face, rounding only (1e-9 R)", _positive)
-    area_tol: float = _f(1e-8, "a positive number (largest area growth per step allowed, "
-                               "normalised area)", _positive)
-    balance_tol: float = _f(0.5, "a positive number (relative dissipation balance error "
-                                 "allowed per step)", _positive)
-    balance_floor: float = _f(1e-7, "a positive number (normalised area): the balance is "
-                                    "checked on steps dissipating more than this", _positive)
-    max_remedies: int = _f(3, "an integer in [0, 10] (remedies tried in a row before "
-                              "stopping; each smaller-step remedy halves the step, so 10 "
-                              "remedies are 1024 substeps)", lambda k: 0 <= k <= 10)
-    every: int = _f(10, "a positive integer (steps between the facet checks)", lambda k: k > 0)
-
-
-@dataclass(frozen=True)
 class Stop:
     """When a run ends (times in R/v0, lengths in R)."""
 
@@ -342,6 +246,9 @@ class Scene:
     plate: Plate | None = None
     rod: Rod | None = None
     frame: Frame | None = None
+    cell: Cell | None = None
+    drive: Drive | None = None
+    pillar: Pillar | None = None
     symmetry: Symmetry = field(default_factory=Symmetry)
     stretch: Stretch = field(default_factory=Stretch)
     friction: Friction | None = None
@@ -358,11 +265,50 @@ class Scene:
         return self.friction is not None
 
     @property
+    def walls(self) -> tuple[Wall, ...]:
+        """The walls the film's SPBs lie on, one per declared section of
+        :data:`WALL_SECTIONS` (the plate's face, the rod; the cell's plate and its
+        pillar), in that order."""
+        return tuple(getattr(self, k).wall() for k in WALL_SECTIONS
+                     if getattr(self, k) is not None)
+
+    @property
     def wall(self) -> Wall | None:
-        """The wall the SPB lies on (the declared section of :data:`WALL_SECTIONS`: the
-        plate's face, the rod), or None."""
-        declared = [getattr(self, k) for k in WALL_SECTIONS if getattr(self, k) is not None]
-        return declared[0].wall() if declared else None
+        """The first of :attr:`walls` (the one SPB wall of most scenes), or None."""
+        walls = self.walls
+        return walls[0] if walls else None
+
+    @property
+    def mirror_planes(self) -> dict[str, MirrorPlane]:
+        """The film's mirror planes with their offsets: a declared section's of
+        :data:`MIRROR_SECTIONS` (the cell's), else those through the origin."""
+        for k in MIRROR_SECTIONS:
+            if getattr(self, k) is not None:
+                return getattr(self, k).mirrors()
+        return MIRRORS
+
+    @property
+    def length_key(self) -> str:
+        """The scene key of the length unit, in the user's unit: a declared section's of
+        :data:`LENGTH_SECTIONS` (``cell.gap``), else ``geometry.ring_radius``."""
+        for k, (key, _) in LENGTH_SECTIONS.items():
+            if getattr(self, k) is not None:
+                return f"{k}.{key}"
+        return "geometry.ring_radius"
+
+    @property
+    def length_symbol(self) -> str:
+        """The length unit's symbol in the outputs' words: ``R``, or ``h`` in a cell."""
+        for k, (_, symbol) in LENGTH_SECTIONS.items():
+            if getattr(self, k) is not None:
+                return symbol
+        return "R"
+
+    @property
+    def length_unit(self) -> float:
+        """The length unit (``R``, or the cell's gap ``h``) in the user's unit."""
+        section, key = self.length_key.split(".")
+        return float(getattr(getattr(self, section), key))
 
     @property
     def plate_half_thickness(self) -> float | None:
@@ -388,14 +334,22 @@ class Scene:
 
     @property
     def time_unit(self) -> float:
-        """``R / v0``: the time unit of every time in the outputs."""
-        return self.geometry.ring_radius / self.v0 if self.dynamic else 1.0
+        """``L / v0`` with ``L`` the length unit (``R``; ``h`` in a cell): the time unit
+        of every time in the outputs."""
+        return self.length_unit / self.v0 if self.dynamic else 1.0
 
 
-#: The sections that declare a wall (each has a ``wall()``); a scene declares one at most.
-WALL_SECTIONS = ("plate", "rod")
+#: The sections that declare a wall (each has a ``wall()``), in the order of
+#: :attr:`Scene.walls`: the plate or the rod of a ring film; the cell's plate and its
+#: pillar.
+WALL_SECTIONS = ("plate", "rod", "cell", "pillar")
+#: The sections that declare the film's mirror planes (each has a ``mirrors()``).
+MIRROR_SECTIONS = ("cell",)
+#: The sections that declare the length unit: its key there and its symbol.
+LENGTH_SECTIONS = {"cell": ("gap", "h")}
 
-SECTIONS = {"geometry": Geometry, "plate": Plate, "rod": Rod, "frame": Frame, "symmetry": Symmetry, "stretch": Stretch,
+SECTIONS = {"geometry": Geometry, "plate": Plate, "rod": Rod, "frame": Frame, "cell": Cell,
+            "drive": Drive, "pillar": Pillar, "symmetry": Symmetry, "stretch": Stretch,
             "friction": Friction, "mesh": MeshSpec, "time": TimeStepping, "relax": Relax,
             "stop": Stop, "health": HealthChecks, "separation": Separation, "output": Output}
 TOP_KEYS = {"name": str, "description": str, "template": str, "datafile": str, "preset": str}

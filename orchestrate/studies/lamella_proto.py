@@ -36,7 +36,7 @@ import numpy as np
 
 from orchestrate.evolver.hele_shaw_cell import CellFilm
 from orchestrate.evolver.hele_shaw_render import render_hele_shaw
-from orchestrate.physics.friction import FrictionLaw, PowerLaw
+from analysis.kernel.friction import FrictionLaw, PowerLaw
 from orchestrate.physics.hele_shaw_mesh import flat_lamella
 from orchestrate.physics.lamella import (QuarterArc, area_norm, flux_pressure,
                                          flux_volume_rate, pressure_from_evolver, speed)

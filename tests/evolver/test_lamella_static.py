@@ -81,7 +81,8 @@ def test_evolvers_pressure_for_a_prescribed_volume_is_the_arcs(tmp_path, c):
 def _film(tmp_path, mesh, **kw):
     fe = tmp_path / "cell.fe"
     fe.write_text(render_hele_shaw(mesh, name="cell", source="test", width=2.0, **kw))
-    return CellFilm(fe, mesh.labels, drive=bool({"pressure", "volume"} & set(kw)))
+    return CellFilm(fe, mesh.labels, drive=bool({"pressure", "volume"} & set(kw)),
+                    pillar=kw.get("pillar"))
 
 
 def test_a_free_spb_with_no_pressure_meets_the_plate_at_right_angles(tmp_path):

@@ -7,7 +7,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from orchestrate.physics.friction import PowerLaw
+from analysis.kernel.friction import PowerLaw
 from orchestrate.physics.lamella import area_norm, flux_steps
 from orchestrate.studies.lamella_proto import (EDGES, carry_rigidly, flux_run, pressure_run,
                                                translate)
