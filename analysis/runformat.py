@@ -44,6 +44,8 @@ REFERENCE = "reference.csv"  # ring and coaxial rod: the exact climb on the run'
 CONTOUR = "contour.csv"  # a frame's static solve: cos Psi along its contour
 FRAME_FILM = "frame_film.dmp"  # a frame's relaxed film (an Evolver dump)
 FRAME_STL = "frame.stl"  # a frame as a printable tube (binary STL, lengths in R)
+CONTACT_FILM = "contact.fe"  # a lamella just after it touched the pillar (its SPB born)
+JUNCTION_FILM = "junction.fe"  # ... just after its SPBs on the plate and the pillar joined
 
 #: A sweep's directory (``python -m orchestrate sweep``): one run directory per case,
 #: and these two files.
@@ -58,7 +60,7 @@ MARKER = ".spb-output"
 #: Files a fresh start (``--force``) removes; the snapshot directory is emptied too.
 RUN_OUTPUTS = (TIMESERIES, SPB, SNAPSHOTS, SUMMARY, CHECKPOINT_STATE, CHECKPOINT_FILM,
                EVOLVER_LOG, RUN_LOG, META, PINCHED, ZIPPED, REMESHED, REFERENCE, CONTOUR,
-               FRAME_FILM, FRAME_STL)
+               FRAME_FILM, FRAME_STL, CONTACT_FILM, JUNCTION_FILM)
 
 
 def marker_kind(directory: Path | str) -> str | None:
@@ -186,6 +188,8 @@ LAMELLA_TIMESERIES_COLUMNS: tuple[Column, ...] = (
     Column("spb_speed", "v0", "d spb_position / dt over the last step"),
     Column("spb_spread", "h", "range of z along the plate's SPB"),
     Column("front_z", "h", "the film's most downstream z on the mid-gap mirror"),
+    Column("corner_z", "h", "z of the film's corner on x = 0 and mid-gap, where a pillar "
+                            "is first met (empty once cut off)"),
     Column("cos_psi_min", "", "smallest cos(Psi) over the moving SPB vertices"),
     Column("cos_psi_max", "", "largest cos(Psi) over the moving SPB vertices"),
     Column("cos_psi_mean", "", "plate SPB: cos(Psi) weighted by the vertices' SPB length"),

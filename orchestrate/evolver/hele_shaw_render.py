@@ -61,6 +61,7 @@ def hele_shaw_context(mesh: Mesh, *, name: str, source: str, width: float, gap: 
     lines = [" ".join(ids[k:k + FACETS_PER_LINE]) for k in range(0, len(ids), FACETS_PER_LINE)]
     return {"name": _comment(name), "source": _comment(source), "gap": repr(float(gap)),
             "halfwidth": repr(float(width) / 2.0), "labels": list(mesh.labels), "rings": [],
+            "other_walls": ["pillar"] if pillar is not None else [],
             "pillar": None if pillar is None else
             {"radius": repr(float(pillar.radius)), "position": repr(float(pillar.position))},
             "drive": drive, "body_facets": lines,

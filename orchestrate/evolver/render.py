@@ -102,7 +102,7 @@ def datafile_context(scene: Scene, mesh: Mesh, zring: float, start: str) -> dict
             "mirrors": mirrors, "fraction": fraction, "spb_note": spb, "start": _comment(start),
             "ring_radius": 1.0, "zring": repr(float(zring)),
             "thickness": repr(float(scene.plate.thickness)) if scene.plate else "0",
-            "labels": list(mesh.labels), "rings": rings,
+            "labels": list(mesh.labels), "rings": rings, "other_walls": [],
             "rod_radius": repr(float(scene.rod.radius)) if scene.rod else "0",
             "rod_offset": repr(float(scene.rod.offset)) if scene.rod else "0"}
 

@@ -77,11 +77,11 @@ def zip_ribbon(mesh: Mesh, spb: np.ndarray, reach: int, plate_half_thickness: fl
     return cut_border_arc(mesh, q, w, (0.0, plate_half_thickness, z_q), mesh.labels)
 
 
-def cut_border_arc(mesh: Mesh, q: int, w: int, position: tuple[float, float, float],
-                   labels: tuple[str, ...]) -> Mesh:
-    """Cut off the border arc that runs from ``q`` forward (in the border's orientation)
-    to ``w``; contract the cut into one fixed vertex at ``position`` on the plate and on
-    ``x = 0`` (the new SPB end); keep only constraints ``labels``."""
+def satellite(mesh: Mesh, q: int, w: int) -> tuple[list[int], np.ndarray]:
+    """The cut of the border arc from ``q`` forward to ``w``: the shortest path from
+    ``q`` to ``w`` through the film or along the arc (never along the rest of the
+    border), and the mask of the facets between the arc and the path (the satellite
+    the cut drops)."""
     succ = _border_loop(mesh)
     arc = [q]
     while arc[-1] != w:
@@ -134,6 +134,18 @@ def cut_border_arc(mesh: Mesh, q: int, w: int, position: tuple[float, float, flo
             stack.extend(g for g in face_of_edge[key] if not doomed[g])
     if doomed.all():
         raise PinchError("the cut would remove the whole film")
+    return path, doomed
+
+
+def cut_border_arc(mesh: Mesh, q: int, w: int, position: tuple[float, float, float],
+                   labels: tuple[str, ...], end_on: tuple[str, ...] = ("plate", "mirror_x"),
+                   end_fixed: bool = True) -> Mesh:
+    """Cut off the border arc that runs from ``q`` forward (in the border's orientation)
+    to ``w``; contract the cut into one vertex at ``position`` on the constraints
+    ``end_on`` (default: the plate and ``x = 0``, the new SPB end, fixed unless
+    ``end_fixed`` is off); keep only constraints ``labels``."""
+    path, doomed = satellite(mesh, q, w)
+    p, e, faces = mesh.points, mesh.edges, mesh.faces
 
     # Contract the path into q.
     target = np.arange(len(p))
@@ -152,8 +164,8 @@ def cut_border_arc(mesh: Mesh, q: int, w: int, position: tuple[float, float, flo
     fixed = mesh.fixed[used].copy()
     end = int(new_index[q])
     points[end] = position
-    on[end] = [c in ("plate", "mirror_x") for c in labels]
-    fixed[end] = True
+    on[end] = [c in end_on for c in labels]
+    fixed[end] = end_fixed
 
     # Edge tags carry over through the contraction.
     old_tags: dict[tuple[int, int], tuple[np.ndarray, int]] = {}

@@ -69,10 +69,10 @@ class Drive:
     pressure: float = _f(0.0, f"a number in (0, {BLOW_THROUGH:g}) (h Δp/γ; at 4 the lamella "
                               "is the semicircle tangent to the plates, Psi = 0, and above "
                               "it no arc fits in the gap: the lamella blows through)",
-                         lambda p: 0 < p < BLOW_THROUGH)
+                         lambda p: p == 0 or 0 < p < BLOW_THROUGH)  # 0: not given
     speed: float = _f(0.0, "a number in (0, 1) (V = Q/(hW) in v0: the steady lamella's "
                            "speed; V = 1 would need h Δp/γ = 4, where it blows through)",
-                      lambda v: 0 < v < 1)
+                      lambda v: v == 0 or 0 < v < 1)  # 0: not given (check_cell)
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,8 @@ the engine) or static (solved once):
 ``ring_rod``        yes      an SPB climbing a rod inside a ring                 :mod:`.ring_rod`
 ``ring_rod``        no       the ring-and-rod film with its SPB held             :mod:`.ring_rod`
 ``frame``           no       a film on a fixed frame (Fig 5)                     :mod:`.frame`
+``hele_shaw``       yes      a lamella pushed through a Hele-Shaw cell, past a   :mod:`.hele_shaw`
+                             pillar (its events: :mod:`.pillar`)
 ==================  =======  =================================================  =========================
 
 Adding a system is one module here (registered, and imported below), its scene
@@ -55,4 +57,4 @@ def initial_datafile(scene: Scene) -> str:
 
 
 # the systems register themselves on import
-from orchestrate.systems import catenoid, frame, hemicatenoid, ring_rod  # noqa: E402,F401
+from orchestrate.systems import catenoid, frame, hele_shaw, hemicatenoid, ring_rod  # noqa: E402,F401

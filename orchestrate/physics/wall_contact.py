@@ -1,0 +1,95 @@
+"""The film touching a wall: an SPB is born there (docs/lamella.md, "The pillar").
+
+A film pressed against a wall with no SPB on it has no rest (a film on a one-sided
+constraint is held on the face, and its area creeps: measured 1.5e-6 per sweep on the
+lamella pressed on a pillar). Contact is therefore an event that cuts the film: the
+facets of the touching vertices (their fans: the film that lies on the wall) are cut off
+along the shortest path through the film between the border vertices either side of the
+touching run (:func:`orchestrate.physics.pinch.satellite`), and that path, put on the
+wall, is the new SPB. Born as the smallest patch the mesh holds, the SPB anticipates the
+true contact patch by the time the film takes to press one edge's worth onto the wall
+(its gap there is ``~ edge^2 / (2 radius)``): a kick of second order in the edge.
+
+Where an SPB on one wall meets the SPB on another across a mirror's border (the plate
+SPB's end on ``x = 0`` and the pillar SPB's end on its generator, closing in on the
+corner where the pillar stands on the plate), :func:`junction` contracts the border
+between them into one vertex on both walls: the junction, which then moves along the
+walls' shared curve (:func:`orchestrate.physics.spb.junction_velocity`).
+
+Pure geometry on :class:`orchestrate.physics.mesh.Mesh`; lengths in the scene's unit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from orchestrate.physics.mesh import Mesh
+from orchestrate.physics.pinch import PinchError, _border_loop, check_disc, cut_border_arc, satellite
+from orchestrate.physics.wall import Wall
+
+
+class WallContactError(PinchError):
+    """A contact the cut does not handle (the film touching the wall away from its
+    border, in several places)."""
+
+
+def touching(mesh: Mesh, wall: Wall, tol: float) -> np.ndarray:
+    """Mesh indices of the vertices not on ``wall`` within ``tol`` of its face."""
+    off = ~mesh.on_constraint(wall.label) & (mesh.ring == 0)
+    return np.flatnonzero(off & (wall.gap(mesh.points) < tol))
+
+
+def _run(succ: dict[int, int], touch: set[int]) -> tuple[int, int]:
+    """The border vertices either side of the one run of touching border vertices."""
+    pred = {b: a for a, b in succ.items()}
+    start = next(iter(touch))
+    first = start
+    while pred[first] in touch and pred[first] != start:
+        first = pred[first]
+    last, n = first, 1
+    while succ[last] in touch:
+        last = succ[last]
+        n += 1
+    if n != len(touch):
+        raise WallContactError(f"the film touches the wall along {len(touch)} border vertices "
+                               "that are not one run")
+    return pred[first], succ[last]
+
+
+def spb_birth(mesh: Mesh, wall: Wall, touch: np.ndarray) -> Mesh:
+    """The film that touched ``wall`` at the border vertices ``touch`` (one run of them),
+    with an SPB there (module docstring): the touching vertices' fans cut off, the cut's
+    path projected onto the wall and on its constraint (its end vertices keep their
+    mirrors)."""
+    if wall.label not in mesh.labels:
+        raise WallContactError(f"the film declares no constraint {wall.label!r}")
+    succ = _border_loop(mesh)
+    inside = [int(v) for v in touch if int(v) not in succ]
+    if inside:
+        raise WallContactError(f"the film touches the {wall.label} away from its border "
+                               f"(vertex id {int(mesh.ids[inside[0]])})")
+    q, w = _run(succ, {int(v) for v in touch})
+    path, doomed = satellite(mesh, q, w)
+    faces = mesh.faces[~doomed]
+    used = np.zeros(len(mesh.points), bool)
+    used[faces.ravel()] = True
+    new_index = np.cumsum(used) - 1
+    on = mesh.on[used].copy()
+    points = mesh.points[used].copy()
+    new_path = new_index[path]
+    on[new_path, mesh.labels.index(wall.label)] = True
+    points[new_path] = wall.project(points[new_path])
+    out = Mesh(points=points, faces=new_index[faces], labels=mesh.labels, on=on,
+               ring=mesh.ring[used].copy(), param=mesh.param[used].copy(),
+               fixed=np.zeros(int(used.sum()), bool))
+    check_disc(out)
+    return out
+
+
+def junction(mesh: Mesh, start: int, end: int, position: np.ndarray,
+             walls: tuple[str, str]) -> Mesh:
+    """The film with the border arc from the SPB end ``start`` forward to the SPB end
+    ``end`` (a mirror's border between the SPBs of two walls) contracted into one vertex
+    at ``position`` on both ``walls``: their junction."""
+    return cut_border_arc(mesh, start, end, tuple(float(c) for c in position), mesh.labels,
+                          end_on=walls, end_fixed=False)

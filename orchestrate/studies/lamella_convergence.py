@@ -1,0 +1,123 @@
+"""The translating lamella run by the step engine against the exact one, at three edges,
+for each n (docs/lamella.md, "The translating lamella on the step engine").
+
+Usage: ``python -m orchestrate.studies.lamella_convergence --out runs/lamella_convergence``
+(``make lamella-convergence``; about a CPU minute). From the committed scenes
+``runs/lamella_n23.toml`` (pressure ``h Δp/γ = 1``) and ``runs/lamella_flux_n23.toml``
+(flux ``V = 0.2 v0``), with the friction exponent ``n = 1/2, 2/3, 1`` and the edge of
+the lattice ``h / (rows sqrt 3)`` for 4, 8, 16 rows over ``h/2`` (self-similar lattices,
+so that the observed order is not blurred by a change of their aspect), it runs each
+and compares:
+
+* under the pressure, the plate SPB's speed with ``v0 (P/4)^(1/n)`` after ``travel`` h
+  (the start is the arc: the speed is steady from the start, but for the corners' lag);
+* under the flux, the settled pressure with ``4 V^n`` and the area with ``arcsin(c)/c``
+  after ``t_flux`` (``c`` relaxes to its value at 4.4-5.8 v0/h).
+
+Neither has a time error once steady (a rigid translation), so the errors are the mesh's.
+Writes ``convergence.csv`` and ``convergence.md`` (the relative errors and the observed
+orders ``log2(e_k / e_(k+1))``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import subprocess
+import sys
+from fractions import Fraction
+from pathlib import Path
+
+from orchestrate.paths import ROOT
+from orchestrate.scene import scene_variant
+
+ROWS = (4, 8, 16)
+EDGES = tuple(1.0 / (rows * math.sqrt(3.0)) for rows in ROWS)
+EXPONENTS = (Fraction(1, 2), Fraction(2, 3), Fraction(1))
+SCENES = {"pressure": "lamella_n23", "flux": "lamella_flux_n23"}
+
+
+def run_case(drive: str, n: Fraction, edge: float, out: Path, travel: float = 0.5,
+             t_flux: float = 4.0) -> dict:
+    """Run one case into ``out/<tag>`` and return its summary (``drive``: "pressure" or
+    "flux")."""
+    tag = f"{drive}_n{str(n).replace('/', '')}_e{edge:.4f}"
+    changes: dict = {"friction": {"exponent": str(n)}, "mesh": {"edge": edge},
+                     "output": {"snapshot_spacing": 1.0}}
+    if drive == "pressure":
+        speed = 0.25 ** (1.0 / float(n))  # c = P/4 = 1/4
+        changes["stop"] = {"t_max": travel / speed}
+    else:
+        changes["stop"] = {"t_max": t_flux}
+    out.mkdir(parents=True, exist_ok=True)
+    scene = scene_variant(ROOT / "runs" / f"{SCENES[drive]}.toml", changes, tag,
+                          out / f"{tag}.toml")
+    run_dir = out / tag
+    subprocess.run([sys.executable, "-m", "orchestrate", "run", str(scene), "--out",
+                    str(run_dir), "--force", "--quiet"], check=True, cwd=ROOT)
+    return json.loads((run_dir / "summary.json").read_text())
+
+
+def errors(drive: str, summary: dict) -> dict:
+    """The relative errors of one run against the exact lamella."""
+    if drive == "pressure":
+        return {"speed": summary["speed_end"] / summary["exact_speed"] - 1,
+                "area": summary["area_norm_end"] / summary["exact_area_norm"] - 1}
+    return {"pressure": summary["pressure_end"] / summary["exact_pressure"] - 1,
+            "area": summary["area_norm_end"] / summary["exact_area_norm"] - 1}
+
+
+def orders(values: list[float]) -> list[float]:
+    """Observed orders between successive edges (halved each time)."""
+    return [math.log(abs(a / b)) / math.log(2.0) if a and b else math.nan
+            for a, b in zip(values, values[1:])]
+
+
+def study(out: Path) -> list[dict]:
+    rows = []
+    for n in EXPONENTS:
+        for drive in ("pressure", "flux"):
+            runs = [run_case(drive, n, e, out) for e in EDGES]
+            errs = [errors(drive, s) for s in runs]
+            for key in errs[0]:
+                values = [e[key] for e in errs]
+                exact = runs[0]["exact_speed" if key == "speed" else
+                                "exact_pressure" if key == "pressure" else "exact_area_norm"]
+                rows.append({"drive": drive, "n": str(n), "quantity": key, "exact": exact,
+                             **{f"error_e{k}": v for k, v in enumerate(values)},
+                             "orders": orders(values),
+                             "cpu_s": sum(s["cpu_s"] for s in runs)})
+    return rows
+
+
+def markdown(rows: list[dict]) -> str:
+    head = ("| drive | n | quantity | exact | " +
+            " | ".join(f"edge {e:.4f}" for e in EDGES) + " | order | CPU s |")
+    lines = [head, "|" + "---|" * (6 + len(EDGES))]
+    for r in rows:
+        lines.append(f"| {r['drive']} | {r['n']} | {r['quantity']} | {r['exact']:.6f} | " +
+                     " | ".join(f"{r[f'error_e{k}']:+.2e}" for k in range(len(EDGES))) +
+                     " | " + ", ".join(f"{o:.2f}" for o in r["orders"]) +
+                     f" | {r['cpu_s']:.1f} |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", type=Path, default=ROOT / "runs" / "lamella_convergence")
+    a = p.parse_args(argv)
+    rows = study(a.out)
+    with open(a.out / "convergence.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    text = markdown(rows)
+    (a.out / "convergence.md").write_text(text)
+    print(text, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

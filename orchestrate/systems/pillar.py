@@ -1,0 +1,157 @@
+"""The lamella's passage past a pillar (docs/lamella.md, "The pillar"): its events.
+
+The pillar ``x^2 + (z - z_p)^2 = a^2`` spans the gap, its axis on the mirror ``x = 0``
+(:class:`orchestrate.physics.wall.UprightCylinder`). The film may touch it but not
+enter it (the one-sided ``outside_pillar`` of the datafile). The phases and their
+events (:mod:`orchestrate.physics.wall_contact` does the cuts):
+
+* ``approach`` -> ``contact`` (``WALL_CONTACT``): a vertex of the film comes to rest on
+  the pillar (the bulging front reaches its upstream generator at mid-gap first); the
+  film touching it is cut off and its border there becomes the pillar's SPB, from the
+  generator (on ``x = 0``) to mid-gap. ``contact_t``: when the corner of ``x = 0`` and
+  mid-gap would have reached the pillar, from its position and speed over the step
+  before (within that step);
+* ``contact`` -> ``wrapping``: the pillar SPB's end on the generator and the plate SPB's
+  end on ``x = 0`` close in on the pillar's foot: the film's border on ``x = 0`` between
+  them contracts into the junction of the two SPBs, which moves along the foot circle;
+* ``detached`` (``DETACHED``): the pillar's SPB reaches the mirror ``x = 0`` behind the
+  pillar (within one SPB edge): the SPB meets its mirror image (two SPBs collide);
+* ``divided`` (``DIVIDED``): a vertex of the film off the pillar reaches ``x = 0``
+  downstream of the pillar (within one edge) first: lamella division.
+
+Either reconnection ends the passage (``detach_t``) and the run. Lengths in ``h``, times
+in ``h/v0``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+
+from analysis import runformat as fmt
+from orchestrate.physics.remesh import local_edge_length
+from orchestrate.physics.wall_contact import WallContactError, junction, spb_birth, touching
+from orchestrate.run.attempt import Event, EventKind
+from orchestrate.run.film import Film
+from orchestrate.run.state import LoopState
+from orchestrate.scene import Scene
+
+log = logging.getLogger(__name__)
+
+#: A vertex this close to the pillar's face rests on it (h): the one-sided constraint
+#: holds it at the face, and each sweep lifts it 1e-9 h off (release_pillar).
+TOUCH = 1e-7
+
+
+class PillarPassage:
+    """The pillar's events in a run of ``scene`` (the run's own)."""
+
+    def __init__(self, scene: Scene):
+        self.scene = scene
+        self.wall = scene.pillar.wall()
+        self.unit = scene.time_unit
+
+    def measure(self, film: Film) -> tuple[int, float]:
+        """(vertices of the pillar's SPB, its largest angle from the upstream generator
+        in degrees; NaN before contact)."""
+        chains = [ch for ch in film.chains if ch.wall == self.wall.label]
+        if not chains:
+            return 0, math.nan
+        p = np.concatenate([film.mesh.points[ch.vertices] for ch in chains])
+        phi = self.wall.unroll(p)[:, 0] / self.wall.radius
+        return len(p), float(np.degrees(phi.max()))
+
+    def events(self, film: Film, state: LoopState, row: dict) -> list[Event]:
+        cs = state.system
+        if cs.phase == "approach":
+            return self._contact(film, state)
+        if cs.phase == "contact":
+            joined = self._junction(film, state)
+            if joined is not None:
+                return [joined]
+        if cs.phase in ("contact", "wrapping"):
+            return self._reconnection(film, state)
+        return []
+
+    @staticmethod
+    def recorded(state: LoopState, row: dict) -> None:
+        """After the step: the corner's position and speed (the contact's time)."""
+        cs, z = state.system, row["corner_z"]
+        if math.isfinite(cs.corner_z) and math.isfinite(z) and state.tau > state.prev_tau:
+            cs.corner_speed = (z - cs.corner_z) / (state.tau - state.prev_tau)
+        cs.corner_z = z
+
+    # -- the events -----------------------------------------------------------------
+    def _contact(self, film: Film, state: LoopState) -> list[Event]:
+        cs, mesh = state.system, film.mesh
+        touch = touching(mesh, self.wall, TOUCH)
+        if not len(touch):
+            return []
+        face = self.wall.z0 - self.wall.radius
+        # the corner left z_prev at the speed of the step before: it reached the face
+        # (dz / speed) after the step's start, within the step
+        lead = (face - cs.corner_z) / cs.corner_speed if cs.corner_speed > 0 else 0.0
+        cs.tau_contact = min(max(state.prev_tau + lead, state.prev_tau), state.tau) \
+            if math.isfinite(lead) and math.isfinite(state.prev_tau) else state.tau
+        cs.phase = "contact"
+        z = mesh.points[touch, 2]
+        why = (f"the film touched the pillar at step {state.step}, t = "
+               f"{cs.tau_contact * self.unit:.6g} ({len(touch)} vertices at z = "
+               f"{z.min():.6f}..{z.max():.6f})")
+        log.info("%s: its SPB is born there", why)
+        try:
+            born = spb_birth(mesh, self.wall, touch)
+        except WallContactError as exc:
+            return [Event(EventKind.STOP, why, ending="failed", status=f"{why}: {exc}")]
+        return [Event(EventKind.WALL_CONTACT, why, born, fmt.CONTACT_FILM,
+                      f"the film after it touched the pillar at step {state.step}")]
+
+    def _junction(self, film: Film, state: LoopState) -> Event | None:
+        """The plate SPB's end on ``x = 0`` and the pillar SPB's end on its generator
+        within one edge of each other: contracted into their junction at the foot."""
+        mesh = film.mesh
+        ends = {}
+        for ch in film.chains:
+            for v, mirror in ((ch.vertices[0], ch.mirror_start), (ch.vertices[-1], ch.mirror_end)):
+                if mirror == "mirror_x":
+                    ends[ch.wall] = int(v)
+        if set(ends) != {"plate", self.wall.label}:
+            return None
+        e, p = ends["plate"], ends[self.wall.label]
+        reach = float(local_edge_length(mesh, np.array([e, p])).max())
+        if np.linalg.norm(mesh.points[e] - mesh.points[p]) > reach:
+            return None
+        foot = np.array([0.0, 0.0, self.wall.z0 - self.wall.radius])
+        try:
+            joined = junction(mesh, e, p, foot, ("plate", self.wall.label))
+        except WallContactError as exc:
+            return Event(EventKind.STOP, "the junction failed", ending="failed",
+                         status=f"the junction of the SPBs failed at step {state.step}: {exc}")
+        state.system.phase = "wrapping"
+        why = f"the pillar's SPB reached the plate at step {state.step}"
+        log.info("%s: the junction moves along the pillar's foot", why)
+        return Event(EventKind.WALL_CONTACT, why, joined, fmt.JUNCTION_FILM,
+                     f"the film after its SPBs joined at step {state.step}")
+
+    def _reconnection(self, film: Film, state: LoopState) -> list[Event]:
+        """A detachment or a division: the film reaching ``x = 0`` behind the pillar."""
+        mesh, cs = film.mesh, state.system
+        p = mesh.points
+        behind = (p[:, 2] > self.wall.z0) & ~mesh.on_constraint("mirror_x")
+        reach = local_edge_length(mesh, np.arange(len(p)))
+        close = behind & (p[:, 0] < reach)
+        if not close.any():
+            return []
+        on_pillar = mesh.on_constraint(self.wall.label)
+        kind, outcome = (EventKind.DETACHED, "detached") if (close & on_pillar).any() else \
+            (EventKind.DIVIDED, "divided")
+        cs.phase = cs.outcome = outcome
+        cs.tau_detach = state.tau
+        v = int(np.flatnonzero(close)[0])
+        why = (f"{'the pillar SPB' if outcome == 'detached' else 'an arm of the film'} reached "
+               f"x = 0 behind the pillar at step {state.step}, t = {state.tau * self.unit:.6g} "
+               f"(z = {p[v, 2]:.4f}, y = {p[v, 1]:.4f}): {outcome}")
+        log.info(why)
+        return [Event(kind, why, ending="ok", status=f"ok: {outcome}")]

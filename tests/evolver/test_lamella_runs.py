@@ -1,0 +1,109 @@
+"""The lamella in a Hele-Shaw cell on the step engine: the quick scenes against the exact
+translating lamella (orchestrate/physics/lamella.py; docs/lamella.md), the invariants
+every step keeps, the time unit h/v0, and the convergence in the edge length."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from orchestrate.scene import scene_variant
+from orchestrate.studies import lamella_convergence as study
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def summary(run: Path) -> dict:
+    return json.loads((run / "summary.json").read_text())
+
+
+def test_under_a_pressure_the_lamella_runs_at_v0_c_to_the_1_over_n(quick_run):
+    run = quick_run("lamella_n23_quick")
+    s = summary(run)
+    assert s["status"] == "ok" and s["outcome"] == "translating" and s["kind"] == "hele_shaw"
+    # at the draft edge (0.144 h) the speed is 7.5e-4 below (1/4)^(3/2) and the area 1.8e-4
+    # below arcsin(c)/c, both O(edge^2) (make lamella-convergence); the acceptance bound
+    # is 1 %, here 3e-3 and 1e-3
+    assert s["speed_end"] == pytest.approx(s["exact_speed"], rel=3e-3)
+    assert s["exact_speed"] == pytest.approx(0.25 ** 1.5, rel=1e-15)
+    assert s["area_norm_end"] == pytest.approx(s["exact_area_norm"], rel=1e-3)
+    ts = pd.read_csv(run / "timeseries.csv")
+    assert (ts["pressure"] == 1.0).all()  # the fixed pressure, read back as 2 h p_E
+    # it translates: every step at the same speed, the SPB straight to 1e-3 h
+    assert np.abs(ts["spb_speed"].iloc[2:] / s["exact_speed"] - 1).max() < 3e-3
+    assert ts["spb_spread"].max() < 1e-3  # measured 1.0e-4 (the mirror corners' lag)
+    assert (ts["health"] == "ok").all() and (ts["remedies"] == 0).all()
+
+
+def test_under_a_flux_the_pressure_settles_at_4_v_to_the_n(quick_run):
+    run = quick_run("lamella_flux_n23_quick")
+    s = summary(run)
+    assert s["status"] == "ok" and s["drive"] == "flux"
+    # measured +9.5e-4 of 4 V^(2/3) at the draft edge, -3.2e-4 in the area; bounds 3x
+    assert s["pressure_end"] == pytest.approx(s["exact_pressure"], rel=3e-3)
+    assert s["exact_pressure"] == pytest.approx(4 * 0.2 ** (2 / 3), rel=1e-14)
+    assert s["area_norm_end"] == pytest.approx(s["exact_area_norm"], rel=1e-3)
+    # once settled the gas moves the lamella at V: its projected area is the channel's
+    # cross-section (measured to 1e-8)
+    assert s["speed_end"] == pytest.approx(0.2, rel=1e-6)
+    ts = pd.read_csv(run / "timeseries.csv")
+    # the gas grows at Q/4 = V h W / 4 = 0.1 h^3 per h/v0, from the flat lamella's 0.5
+    assert np.allclose(ts["gas_volume"], 0.5 + 0.1 * ts["t"], rtol=0, atol=1e-11)
+    # the pressure rises from 0 (the flat start) to its value without overshoot, and the
+    # energy A - p V falls every step by the dissipation (the health checks held)
+    assert ts["pressure"].iloc[0] < 1e-12 and ts["pressure"].is_monotonic_increasing
+    assert set(ts["health"]) == {"ok"}
+
+
+def test_times_are_in_h_over_v0(quick_run, tmp_path):
+    """The same lamella in a cell of gap h = 2 (the user's length unit) with v0 = 3: every
+    time is in h/v0 = 2/3, so the run is the gap-1 run's with t scaled by 2/3."""
+    base = quick_run("lamella_n23_quick")
+    scene = scene_variant(ROOT / "runs" / "lamella_n23_quick.toml",
+                          {"cell": {"gap": 2.0}, "friction": {"v0": 3.0}}, "scaled",
+                          tmp_path / "scaled.toml")
+    subprocess.run([sys.executable, "-m", "orchestrate", "run", str(scene), "--out",
+                    str(tmp_path / "scaled"), "--quiet"], check=True, cwd=ROOT)
+    a, b = summary(base), summary(tmp_path / "scaled")
+    assert b["time_unit"] == pytest.approx(2.0 / 3.0, rel=1e-15) and b["gap"] == 2.0
+    assert b["t_end"] == pytest.approx(a["t_end"] * 2.0 / 3.0, rel=1e-14)
+    ta = pd.read_csv(base / "timeseries.csv")
+    tb = pd.read_csv(tmp_path / "scaled" / "timeseries.csv")
+    assert np.allclose(tb["t"], ta["t"] * 2.0 / 3.0, rtol=1e-14, atol=0)
+    # lengths stay in h and speeds in v0: the same numbers
+    for col in ("spb_position", "pressure", "area_norm", "cos_psi_mean"):
+        assert np.array_equal(ta[col], tb[col]), col
+
+
+def test_the_lamella_at_rest_settles_without_a_drive(tmp_path):
+    """Without [drive] no body is declared (no volume, no pressure work): the flat
+    lamella meets the plate at right angles, does not move, and the run ends settled."""
+    scene = scene_variant(ROOT / "runs" / "lamella_n23_quick.toml", {"drive": None},
+                          "rest", tmp_path / "rest.toml")
+    subprocess.run([sys.executable, "-m", "orchestrate", "run", str(scene), "--out",
+                    str(tmp_path / "rest"), "--quiet"], check=True, cwd=ROOT)
+    film = (tmp_path / "rest" / "film.fe").read_text()
+    assert "\nbodies" not in film and "gas_state" not in film
+    s = summary(tmp_path / "rest")
+    assert s["drive"] is None and s["pressure_end"] == 0.0 and s["ending"] == "settled"
+    ts = pd.read_csv(tmp_path / "rest" / "timeseries.csv")
+    assert np.abs(ts[["cos_psi_min", "cos_psi_max"]].to_numpy()).max() < 1e-9
+    assert np.ptp(ts["spb_position"]) < 1e-9
+
+
+@pytest.mark.physics
+def test_speed_pressure_and_area_converge_at_second_order(tmp_path):
+    """The table of docs/lamella.md (make lamella-convergence): at three edges, for
+    n = 1/2, 2/3, 1, within 1 % at the draft edge and second order (measured orders
+    1.99-2.00, errors at most 1.7e-3 at the draft edge)."""
+    rows = study.study(tmp_path)
+    assert len(rows) == 12
+    for r in rows:
+        assert abs(r["error_e0"]) < 1e-2, r
+        assert all(1.8 < o < 2.2 for o in r["orders"]), r
