@@ -148,13 +148,32 @@ def self_intersects(poly: np.ndarray) -> bool:
     return bool(np.any((np.abs(den) > 1e-300) & (s > 0) & (s < 1) & (u > 0) & (u < 1)))
 
 
-def junction_velocity(neighbour_velocities: np.ndarray, wall_normals: np.ndarray) -> np.ndarray:
-    """The velocity of a junction (a vertex on two walls, where an SPB on each meets):
-    the mean of the velocities of its neighbours along the two chains,
-    ``neighbour_velocities`` (k, 3), projected on the curve the two walls share, whose
-    tangent is ``n_1 x n_2`` (``wall_normals`` (2, 3) at the junction): the one direction
-    the vertex can move in while it stays on both (the stated law of a junction; its
-    convergence with the edge length is measured in docs/lamella.md)."""
+#: The laws a junction (a vertex on two walls) may move by: ``"force"`` (as an SPB vertex
+#: whose in-wall normal is the walls' shared curve) or ``"neighbours"`` (the mean of its
+#: chain neighbours' velocities projected on that curve).
+JUNCTION_LAWS = ("force", "neighbours")
+
+
+def shared_tangent(wall_normals: np.ndarray) -> np.ndarray:
+    """Unit tangent ``n_1 x n_2`` of the curve two walls share, at a point on both
+    (``wall_normals`` (2, 3) there)."""
     t = np.cross(wall_normals[0], wall_normals[1])
-    t = t / np.linalg.norm(t)
+    return t / np.linalg.norm(t)
+
+
+def junction_velocity(neighbour_velocities: np.ndarray, wall_normals: np.ndarray) -> np.ndarray:
+    """The ``"neighbours"`` law of a junction (a vertex on two walls, where an SPB on
+    each meets): the mean of the velocities of its neighbours along the two chains,
+    ``neighbour_velocities`` (k, 3), projected on the curve the two walls share
+    (:func:`shared_tangent`), the one direction it can move in while it stays on both."""
+    t = shared_tangent(wall_normals)
     return float(np.mean(neighbour_velocities, axis=0) @ t) * t
+
+
+def junction_cos_psi(force: np.ndarray, wall_normals: np.ndarray) -> float:
+    """The ``"force"`` law's contact angle of a junction: the share of the film's pull
+    ``force`` (3,) on it along the walls' shared curve, ``cos Psi = F . t / |F|``, as an
+    SPB vertex reads it along its in-wall normal; it moves at ``law.speed(cos Psi) t``.
+    A film meeting both walls at right angles pulls it along neither way: it rests."""
+    t = shared_tangent(wall_normals)
+    return float(force @ t / np.linalg.norm(force))

@@ -3,10 +3,8 @@
 A film pressed against a wall with no SPB on it has no rest (a film on a one-sided
 constraint is held on the face, and its area creeps: measured 1.5e-6 per sweep on the
 lamella pressed on a pillar). Contact is therefore an event that cuts the film: the
-facets of the touching vertices (their fans: the film that lies on the wall) are cut off
-along the shortest path through the film between the border vertices either side of the
-touching run (:func:`orchestrate.physics.pinch.satellite`), and that path, put on the
-wall, is the new SPB. Born as the smallest patch the mesh holds, the SPB anticipates the
+facets of the touching vertices (their fans: the film that lies on the wall) are cut off, and the
+film's new border there, put on the wall, is the new SPB. Born as the smallest patch the mesh holds, the SPB anticipates the
 true contact patch by the time the film takes to press one edge's worth onto the wall
 (its gap there is ``~ edge^2 / (2 radius)``): a kick of second order in the edge.
 
@@ -23,8 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from orchestrate.physics.mesh import Mesh
-from orchestrate.physics.pinch import PinchError, _border_loop, check_disc, cut_border_arc, satellite
+from orchestrate.physics.mesh import Mesh, border_edges
+from orchestrate.physics.pinch import PinchError, _border_loop, check_disc, cut_border_arc
 from orchestrate.physics.wall import Wall
 
 
@@ -39,41 +37,28 @@ def touching(mesh: Mesh, wall: Wall, tol: float) -> np.ndarray:
     return np.flatnonzero(off & (wall.gap(mesh.points) < tol))
 
 
-def _run(succ: dict[int, int], touch: set[int]) -> tuple[int, int]:
-    """The border vertices either side of the one run of touching border vertices."""
-    pred = {b: a for a, b in succ.items()}
-    start = next(iter(touch))
-    first = start
-    while pred[first] in touch and pred[first] != start:
-        first = pred[first]
-    last, n = first, 1
-    while succ[last] in touch:
-        last = succ[last]
-        n += 1
-    if n != len(touch):
-        raise WallContactError(f"the film touches the wall along {len(touch)} border vertices "
-                               "that are not one run")
-    return pred[first], succ[last]
-
-
 def spb_birth(mesh: Mesh, wall: Wall, touch: np.ndarray) -> Mesh:
-    """The film that touched ``wall`` at the border vertices ``touch`` (one run of them),
-    with an SPB there (module docstring): the touching vertices' fans cut off, the cut's
-    path projected onto the wall and on its constraint (its end vertices keep their
-    mirrors)."""
+    """The film that touched ``wall`` at the vertices ``touch`` (some on its border),
+    with an SPB there (module docstring): every facet of a touching vertex cut off, the
+    film's new border there projected onto the wall and on its constraint (its end
+    vertices keep their mirrors). Raises :class:`WallContactError` when the cut would not
+    leave a disc (the film touching the wall away from its border, or in two places)."""
     if wall.label not in mesh.labels:
         raise WallContactError(f"the film declares no constraint {wall.label!r}")
     succ = _border_loop(mesh)
-    inside = [int(v) for v in touch if int(v) not in succ]
-    if inside:
+    if not any(int(v) in succ for v in touch):
         raise WallContactError(f"the film touches the {wall.label} away from its border "
-                               f"(vertex id {int(mesh.ids[inside[0]])})")
-    q, w = _run(succ, {int(v) for v in touch})
-    path, doomed = satellite(mesh, q, w)
+                               f"(vertex id {int(mesh.ids[touch[0]])})")
+    doomed = np.isin(mesh.faces, touch).any(axis=1)
+    if doomed.all():
+        raise WallContactError("the contact would remove the whole film")
     faces = mesh.faces[~doomed]
     used = np.zeros(len(mesh.points), bool)
     used[faces.ravel()] = True
     new_index = np.cumsum(used) - 1
+    old = {tuple(sorted(e)) for e in border_edges(mesh.faces).tolist()}
+    path = sorted({v for e in border_edges(faces).tolist() if tuple(sorted(e)) not in old
+                   for v in e})
     on = mesh.on[used].copy()
     points = mesh.points[used].copy()
     new_path = new_index[path]
@@ -82,7 +67,11 @@ def spb_birth(mesh: Mesh, wall: Wall, touch: np.ndarray) -> Mesh:
     out = Mesh(points=points, faces=new_index[faces], labels=mesh.labels, on=on,
                ring=mesh.ring[used].copy(), param=mesh.param[used].copy(),
                fixed=np.zeros(int(used.sum()), bool))
-    check_disc(out)
+    try:
+        check_disc(out)
+    except PinchError as exc:
+        raise WallContactError(f"cutting the film where it touches the {wall.label}: "
+                               f"{exc}") from None
     return out
 
 

@@ -74,12 +74,14 @@ class Film:
 
     def __init__(self, scene: Scene, session: Session, state: LoopState | None = None,
                  moving: Callable[[SpbChain, Mesh], np.ndarray] = all_movable,
-                 scale: float | None = None, gas: GasBody | None = None):
+                 scale: float | None = None, gas: GasBody | None = None,
+                 junction: str = "force"):
         """``state``: the run's state (its relaxation cadence, a fresh one for a static
         solve); ``moving(chain, mesh)``: the mask of the chain's vertices that the
         friction law moves (the system's); ``scale``: the system's stored-area to
         ``area_norm`` factor (default the ring films'); ``gas``: the gas body of a
-        declared drive (the system's), None without one."""
+        declared drive (the system's), None without one; ``junction``: the law of a
+        vertex on two walls (:data:`orchestrate.physics.spb.JUNCTION_LAWS`)."""
         self.scene = scene
         self.session = session
         self.state = state if state is not None else LoopState()
@@ -91,6 +93,7 @@ class Film:
         self.wall = self.walls[0] if self.walls else None  # the first (the plate)
         self.mirrors = scene.mirror_planes
         self.gas_body = gas
+        self.junction = junction
         self.gas: tuple[float, float] = (0.0, 0.0)  # (volume, p_E) of the relaxed film
         self.clock = 0.0  # the time (R/v0) of the film a move starts from: the step's
         self.law = scene.friction.law if scene.friction else None
@@ -171,8 +174,10 @@ class Film:
             if len(idx) else np.zeros((0, 3))
         speed = np.array([self.law.speed(c) for c in cos])
         vel = speed[:, None] * normal if len(idx) else np.zeros((0, 3))
-        if self.topology.junctions:
-            vel = self.topology.junction_velocities(self.walls, self.mesh.points, vel)
+        if self.topology.junctions:  # a vertex on two walls: along their shared curve
+            force = np.concatenate([ca.force for ca in self.contacts])[flat]
+            vel, _ = self.topology.junction_velocities(self.walls, self.mesh.points, vel,
+                                                       force, self.law.speed, self.junction)
         return self.mesh.points[idx].copy(), vel, local_edge_length(self.mesh, idx)
 
     def cos_psi_all(self) -> np.ndarray:

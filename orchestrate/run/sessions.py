@@ -89,7 +89,7 @@ class Sessions:
             self.system.adopted(self.session.surface)
         self.session.surface.fix_plate(spb_fixed)
         self.film = Film(self.scene, self.session, self.state, self.system.moving,
-                         self.system.area_scale(), gas)
+                         self.system.area_scale(), gas, self.system.junction_law())
         if not keep_memory:
             self.state.memory = None  # a multistep memory belongs to the film it came from
 

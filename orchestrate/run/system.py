@@ -96,6 +96,11 @@ class System:
         films': the whole film over ``pi R^2``, ``2 pi R^2`` without a plate)."""
         return area_scale(self.scene.symmetry.mirrors, self.scene.wall is not None)
 
+    def junction_law(self) -> str:
+        """How a vertex on two of its walls moves along their shared curve
+        (:data:`orchestrate.physics.spb.JUNCTION_LAWS`; default ``"force"``)."""
+        return "force"
+
     def gas_body(self) -> GasBody | None:
         """The gas body of the scene's drive, or None (no drive: no body, no volume, no
         pressure work; the default)."""

@@ -14,7 +14,8 @@ import numpy as np
 
 from orchestrate.physics.contact import spb_fans
 from orchestrate.physics.mesh import Mesh, MirrorPlane
-from orchestrate.physics.spb import SpbChain, junction_velocity, spb_chains
+from orchestrate.physics.spb import (SpbChain, junction_cos_psi, junction_velocity,
+                                     shared_tangent, spb_chains)
 from orchestrate.physics.wall import Wall
 
 
@@ -85,18 +86,27 @@ class Topology:
                    else np.zeros(0, int), masks, wall_of, junctions)
 
     def junction_velocities(self, walls: tuple[Wall, ...], points: np.ndarray,
-                            vel: np.ndarray) -> np.ndarray:
+                            vel: np.ndarray, force: np.ndarray, speed, law: str = "force"
+                            ) -> tuple[np.ndarray, np.ndarray]:
         """``vel`` (the moving vertices' velocities by the friction law) with each
-        junction's replaced: the mean of its chain neighbours' projected on the curve its
-        two walls share (:func:`orchestrate.physics.spb.junction_velocity`)."""
+        junction's replaced by ``law`` (:data:`orchestrate.physics.spb.JUNCTION_LAWS`):
+        ``"force"``, ``speed(cos Psi)`` along the curve its two walls share with ``cos Psi``
+        the share of the film's pull ``force`` (per moving vertex) along it; or
+        ``"neighbours"``, the mean of its chain neighbours' velocities projected on it.
+        Returns the velocities and the junctions' ``cos Psi`` (NaN for "neighbours")."""
         out = vel.copy()
+        cos = np.full(len(self.junctions), np.nan)
         at = {(int(c), int(i)): k for k, (c, i) in enumerate(self.where)}
-        for j in self.junctions:
-            near = [vel[at[n]] if n in at else np.zeros(3) for n in j.neighbours]
+        for k, j in enumerate(self.junctions):
             point = points[self.movable[j.at]][None]
             normals = np.concatenate([walls[w].normal(point) for w in j.walls])
-            out[j.at] = junction_velocity(np.array(near), normals)
-        return out
+            if law == "neighbours":
+                near = [vel[at[n]] if n in at else np.zeros(3) for n in j.neighbours]
+                out[j.at] = junction_velocity(np.array(near), normals)
+            else:
+                cos[k] = junction_cos_psi(force[j.at], normals)
+                out[j.at] = float(speed(np.array([cos[k]]))[0]) * shared_tangent(normals)
+        return out, cos
 
     def within_walls(self, walls: tuple[Wall, ...], points: np.ndarray,
                      disp: np.ndarray) -> np.ndarray:

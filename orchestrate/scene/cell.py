@@ -24,6 +24,7 @@ from pathlib import Path
 from orchestrate.physics.hele_shaw_mesh import cell_mirrors
 from orchestrate.physics.lamella import BLOW_THROUGH, QuarterArc
 from orchestrate.physics.mesh import MirrorPlane
+from orchestrate.physics.spb import JUNCTION_LAWS
 from orchestrate.physics.wall import Plane, UprightCylinder, Wall
 from orchestrate.scene.fields import SceneError, _f, _positive, _within
 
@@ -83,6 +84,12 @@ class Pillar:
     radius: float = _f(0.5, "a positive number (a/h), below width/2", _positive)
     position: float = _f(3.0, "a finite number (z/h of the pillar's axis), downstream of "
                               "the starting lamella", math.isfinite)
+    junction: str = _f("force", '"force" (the corner where the plate\'s SPB meets the '
+                                "pillar's moves along the pillar's foot by the friction law, "
+                                "its contact angle the share of the film's pull along the "
+                                'foot) or "neighbours" (at the mean of its two neighbours\' '
+                                "velocities projected on the foot)",
+                       lambda s: s in JUNCTION_LAWS)
 
     def wall(self) -> Wall:
         """The pillar's surface, on which its SPB lies once the film touches it."""

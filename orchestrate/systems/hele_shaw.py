@@ -90,6 +90,10 @@ class Lamella(System):
         """``area_norm`` is the quarter film's area over the flat lamella's ``W h / 4``."""
         return 4.0 / self.scene.cell.width
 
+    def junction_law(self) -> str:
+        """The pillar's ``junction`` law for the corner on the plate and the pillar."""
+        return self.scene.pillar.junction if self.scene.pillar is not None else "force"
+
     def gas_body(self) -> GasBody | None:
         """The gas behind the lamella: the body lists the facets with a minus sign
         (their normals point into the gas); under a flux it starts with the flat

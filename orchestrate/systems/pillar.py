@@ -31,6 +31,7 @@ import math
 import numpy as np
 
 from analysis import runformat as fmt
+from orchestrate.physics.pinch import PinchError
 from orchestrate.physics.remesh import local_edge_length
 from orchestrate.physics.wall_contact import WallContactError, junction, spb_birth, touching
 from orchestrate.run.attempt import Event, EventKind
@@ -43,6 +44,9 @@ log = logging.getLogger(__name__)
 #: A vertex this close to the pillar's face rests on it (h): the one-sided constraint
 #: holds it at the face, and each sweep lifts it 1e-9 h off (release_pillar).
 TOUCH = 1e-7
+#: An SPB edge from the junction running within this slope of the other wall (gap over
+#: length: 0.25, 14 degrees) has reached it: the SPBs zip together there.
+ZIP = 0.25
 
 
 class PillarPassage:
@@ -71,6 +75,10 @@ class PillarPassage:
             joined = self._junction(film, state)
             if joined is not None:
                 return [joined]
+        if cs.phase == "wrapping":
+            zipped = self._zip(film, state)
+            if zipped is not None:
+                return [zipped]
         if cs.phase in ("contact", "wrapping"):
             return self._reconnection(film, state)
         return []
@@ -134,6 +142,43 @@ class PillarPassage:
         log.info("%s: the junction moves along the pillar's foot", why)
         return Event(EventKind.WALL_CONTACT, why, joined, fmt.JUNCTION_FILM,
                      f"the film after its SPBs joined at step {state.step}")
+
+    def _zip(self, film: Film, state: LoopState) -> Event | None:
+        """The junction's neighbour along the plate's SPB reaching the pillar (or along
+        the pillar's SPB, the plate): its SPB edge to the junction runs at less than
+        ``ZIP`` to the other wall: the two contract into the junction, there (the SPBs
+        zip along the pillar's foot)."""
+        mesh = film.mesh
+        p = mesh.points
+        both = mesh.on_constraint("plate") & mesh.on_constraint(self.wall.label)
+        js = np.flatnonzero(both)
+        if len(js) != 1:
+            return None
+        j = int(js[0])
+        gaps = {"plate": lambda q: q[:, 1], self.wall.label: self.wall.gap}
+        for ch in film.chains:
+            v = ch.vertices
+            if j not in (v[0], v[-1]) or len(v) < 3:
+                continue
+            k = int(v[1] if v[0] == j else v[-2])
+            other = self.wall.label if ch.wall == "plate" else "plate"
+            gap = float(gaps[other](p[k][None])[0])
+            if gap > ZIP * np.linalg.norm(p[k] - p[j]):
+                continue
+            start, end = (k, j) if v[-1] == j else (j, k)
+            at = p[k].copy()
+            at[1] = 0.0
+            at = self.wall.project(at[None])[0]
+            try:
+                zipped = junction(mesh, start, end, at, ("plate", self.wall.label))
+            except PinchError as exc:  # the edge's ends share another neighbour
+                log.info("step %d: the %s SPB reached the junction, not zipped: %s",
+                         state.step, ch.wall, exc)
+                return None
+            return Event(EventKind.WALL_CONTACT, f"the {ch.wall} SPB zipped onto the junction "
+                         f"at step {state.step}", zipped, fmt.JUNCTION_FILM,
+                         f"the film after its SPBs zipped at step {state.step}")
+        return None
 
     def _reconnection(self, film: Film, state: LoopState) -> list[Event]:
         """A detachment or a division: the film reaching ``x = 0`` behind the pillar."""
