@@ -27,7 +27,7 @@ TABLE1 := hemicatenoid_n12_s5 hemicatenoid_n23_s5 hemicatenoid_n1_s5 hemicatenoi
 .PHONY: help setup venv evolver demo test test-fast physics stress check render run \
         figures figures-quick fig5 fig6 fig7 fig8 table1 movie rod-figure stl gallery gallery-all \
         critical bench-relax bench-cost bench-naive accuracy separation bench rod-convergence \
-        sweep fit vtk clean clobber need-%
+        sweep fit vtk clean clobber need-% lamella-figure lamella-convergence lamella-sweep
 
 help: ## list the targets
 	@grep -hE '^[a-zA-Z0-9_.-]+:.*## ' $(MAKEFILE_LIST) | \
@@ -93,6 +93,13 @@ runs/%/.complete: runs/%.toml $(CODE) | setup
 $(foreach f,$(FRAMES),runs/$(f)/.complete): runs/hemicatenoid_n23_s5/.complete
 $(foreach f,$(FRAMES),runs/$(f)_quick/.complete): runs/hemicatenoid_n23_s5_quick/.complete
 
+# A lamella in a Hele-Shaw cell (docs/lamella.md). Its passage past a pillar may stop on a
+# health check (docs/lamella.md, "The pillar"): such a run is one of its results, drawn as
+# far as it went, so its exit 1 is accepted; bad input (2) is not.
+RUN_OR_FAIL = $(PY) -m orchestrate run $< --out $(@D) --force --quiet || [ $$? -eq 1 ]; touch $@
+runs/lamella_pillar_n23/.complete: runs/lamella_pillar_n23.toml $(CODE) | setup
+	$(RUN_OR_FAIL)
+
 # -- figures -------------------------------------------------------------------------
 $(FIG)/fig6.png: runs/hemicatenoid_n23_s5/.complete $(ANALYSIS)
 	$(PY) -m analysis fig6 --runs runs/hemicatenoid_n23_s5 --out $@
@@ -108,6 +115,8 @@ $(FIG)/fig5.png: $(foreach f,$(FRAMES),runs/$(f)/.complete) $(ANALYSIS)
 	$(PY) -m analysis fig5 --runs $(foreach f,$(FRAMES),runs/$(f)) --out $@
 $(FIG)/rod.png: $(foreach r,$(RODS),runs/$(r)/.complete) $(ANALYSIS)
 	$(PY) -m analysis rod --runs $(foreach r,$(RODS),runs/$(r)) --out $@
+$(FIG)/lamella.png: runs/lamella_pillar_n23/.complete runs/lamella_flux_n23/.complete $(ANALYSIS)
+	$(PY) -m analysis lamella --runs runs/lamella_pillar_n23 runs/lamella_flux_n23 --out $@ --movie
 $(FIG)/movie.gif: runs/hemicatenoid_n23_s5/.complete $(ANALYSIS)
 	$(PY) -m analysis movie --runs runs/hemicatenoid_n23_s5 --out $@
 
@@ -123,6 +132,8 @@ $(FIGQ)/fig5.png: $(foreach f,$(FRAMES),runs/$(f)_quick/.complete) $(ANALYSIS)
 	$(PY) -m analysis fig5 --runs $(foreach f,$(FRAMES),runs/$(f)_quick) --out $@
 $(FIGQ)/rod.png: $(foreach r,$(RODS),runs/$(r)_quick/.complete) $(ANALYSIS)
 	$(PY) -m analysis rod --runs $(foreach r,$(RODS),runs/$(r)_quick) --out $@
+$(FIGQ)/lamella.png: runs/lamella_pillar_n23_quick/.complete runs/lamella_flux_n23_quick/.complete $(ANALYSIS)
+	$(PY) -m analysis lamella --runs runs/lamella_pillar_n23_quick runs/lamella_flux_n23_quick --out $@ --movie
 
 fig6: $(FIG)/fig6.png ## Fig 6: the collapse as an image sequence (n = 2/3, 5%)
 fig7: $(FIG)/fig7.png ## Fig 7: cross-sections in the plane z = 0 before the pinch
@@ -130,11 +141,12 @@ fig8: $(FIG)/fig8.png ## Fig 8: area, neck radius, neck speed for n = 1, 2/3, 1/
 table1: $(FIG)/table1.csv ## Table 1: the Martini-glass angle for n = 1/2, 2/3, 1, 4/3
 fig5: $(FIG)/fig5.png ## Fig 5: films on frames made from the SPB at -51, -16, -6 ms, Psi along them
 rod-figure: $(FIG)/rod.png ## an SPB climbing a rod (n = 1/2, 2/3, 1, off-axis) against the exact climb
+lamella-figure: $(FIG)/lamella.png ## a lamella pushed past a pillar, seen through the plate, its pressure against the straight lamella's, and a movie
 stl: runs/frame_n23_16ms/.complete ## the -16 ms frame as a printable tube: runs/frame_n23_16ms/frame.stl
 	@echo "runs/frame_n23_16ms/frame.stl (lengths in R; scale by R in mm to print)"
 movie: $(FIG)/movie.gif ## the collapse as an animated GIF and an MP4
 figures: fig5 fig6 fig7 fig8 table1 movie rod-figure $(foreach s,$(PAPER),$(FIG)/$(s)_sheet.png) ## every figure, from the full scenes (~2 min, ~1 min with -j2)
-figures-quick: $(FIGQ)/fig5.png $(FIGQ)/fig6.png $(FIGQ)/fig7.png $(FIGQ)/fig8.png $(FIGQ)/table1.csv $(FIGQ)/rod.png ## every figure from the quick scenes, into runs/figures-quick/ (~1.5 min)
+figures-quick: $(FIGQ)/fig5.png $(FIGQ)/fig6.png $(FIGQ)/fig7.png $(FIGQ)/fig8.png $(FIGQ)/table1.csv $(FIGQ)/rod.png $(FIGQ)/lamella.png ## every figure from the quick scenes, into runs/figures-quick/ (~1.5 min)
 
 # The gallery of docs/reproducing.md: small copies (analysis/figures/thumbnail.py) of the current figures.
 GALLERY := analysis/gallery
@@ -198,6 +210,10 @@ rod-convergence: runs/rod_convergence/convergence.md ## the rod's climb against 
 runs/rod_convergence/convergence.md: $(CODE) runs/rod_n12.toml runs/rod_n23.toml runs/rod_n1.toml | setup
 	$(PY) -m orchestrate.studies.rod_convergence --out $(@D)
 
+lamella-convergence: runs/lamella_convergence/convergence.md ## the translating lamella against the exact one at three edges, n = 1/2, 2/3, 1 (~1 CPU min)
+runs/lamella_convergence/convergence.md: $(CODE) runs/lamella_n23.toml runs/lamella_flux_n23.toml | setup
+	$(PY) -m orchestrate.studies.lamella_convergence --out $(@D)
+
 STUDIES := euler_dt heun_dt adaptive relax mesh ab2 max_move
 accuracy: runs/accuracy/report.md ## what accuracy costs: sweeps of dt, integrator, tolerances, mesh (~8 min on 2 cores, 15 CPU min)
 # A study's case that fails (a health check stops it, named in sweep.csv) is one of its
@@ -216,6 +232,13 @@ runs/separation_%/sweep.csv: runs/studies/separation/%.toml $(CODE) | setup
 runs/separation/separation.md: $(foreach s,$(SEPARATION),runs/separation_$(s)/sweep.csv) $(ANALYSIS)
 	$(PY) -m analysis.separation_study --sweeps $(foreach s,$(SEPARATION),runs/separation_$(s)) \
 	    --out $(@D) >/dev/null
+	@cat $@
+
+lamella-sweep: runs/lamella_sweep/table.md ## the pillar's radius against the flux: contact, pressure peak, how the passage ends (draft, ~2 CPU min)
+runs/lamella_sweep/sweep.csv: runs/studies/lamella/pillar_sweep.toml runs/lamella_pillar_n23_quick.toml $(CODE) | setup
+	$(STUDY_SWEEP)
+runs/lamella_sweep/table.md: runs/lamella_sweep/sweep.csv $(ANALYSIS)
+	$(PY) -m analysis lamella --sweep --runs runs/lamella_sweep --out $@ >/dev/null
 	@cat $@
 
 # -- housekeeping ---------------------------------------------------------------------

@@ -20,6 +20,8 @@ Figures (each writes PNG + PDF at FILE's stem unless noted):
     fig5    films on fixed frames (frame runs) and Psi along them  [--ms-per-unit 76.9]
     rod     the SPB climbing a rod: s(t) against the exact climb,
             and the first run's film at three instants (ring-and-rod runs)
+    lamella a lamella in a Hele-Shaw cell seen through the plate, its SPB
+            traces on the plate and a pillar, its pressure (hele_shaw runs)  [--movie]
 
 Not figures of one kind of run:
 
@@ -52,6 +54,7 @@ from pathlib import Path
 from analysis import martini
 from analysis.fit_checks import FitRefused
 from analysis.figures import render3d
+from analysis.runformat import make_output_dir
 from analysis.units import MS_PER_UNIT_EXPERIMENT, RADIUS_MM_EXPERIMENT
 
 log = logging.getLogger("analysis")
@@ -130,6 +133,13 @@ def _parser() -> argparse.ArgumentParser:
     common("fig5", "films on fixed frames and the contact angle along them (frame runs)",
            MS_PER_UNIT_EXPERIMENT)
     common("rod", "the SPB climbing a rod against the exact climb (ring-and-rod runs)")
+    s = common("lamella", "a lamella in a Hele-Shaw cell seen through the plate, and its "
+                          "pressure (hele_shaw runs; times in h/v0)")
+    s.add_argument("--movie", action="store_true",
+                   help="also the first run frame by frame: <out>_movie.gif (and .mp4)")
+    s.add_argument("--sweep", action="store_true",
+                   help="the runs are sweep directories (the pillar's radius against the "
+                        "flux): write their table of passages to --out (Markdown) instead")
 
     s = common("movie", "animated GIF (and MP4) of the collapse")
     s.add_argument("--since", type=float, default=-1.0, metavar="TAU",
@@ -210,6 +220,16 @@ def _run(a: argparse.Namespace) -> list[Path]:
         from analysis.figures import rod
 
         return rod.rod_figure(a.runs, a.out)
+    if a.figure == "lamella":
+        from analysis.figures import lamella
+
+        if a.sweep:
+            text = "".join(lamella.sweep_table(d) for d in a.runs)
+            make_output_dir(Path(a.out).parent)
+            Path(a.out).write_text(text, encoding="utf-8")
+            print(text, end="")
+            return [Path(a.out)]
+        return lamella.lamella_figure(a.runs, a.out, with_movie=a.movie)
     if a.figure == "martini":
         _print_martini(a.runs, a.windows, a.band)
         return []

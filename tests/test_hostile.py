@@ -36,6 +36,10 @@ from orchestrate.paths import evolver_binary
 ROOT = Path(__file__).resolve().parents[1]
 QUICK = (ROOT / "runs" / "hemicatenoid_n23_s5_quick.toml").read_text()
 BASE = QUICK.replace('preset = "draft"', 'name = "hostile"\npreset = "draft"')
+#: A lamella in a Hele-Shaw cell pushed by a flux (docs/lamella.md), and its pillar.
+LAMELLA = (ROOT / "runs" / "lamella_flux_n23_quick.toml").read_text().replace(
+    'preset = "draft"', 'name = "hostile"\npreset = "draft"')
+PILLAR = "\n[pillar]\nradius = 0.5\nposition = 2.5\n"
 
 
 @dataclass
@@ -74,6 +78,12 @@ def add(section: str, line: str) -> str:
 def replace(old: str, new: str) -> str:
     assert old in BASE, old
     return BASE.replace(old, new, 1)
+
+
+def lamella(old: str = "", new: str = "", extra: str = "") -> str:
+    """The lamella scene with ``old`` replaced by ``new`` and ``extra`` appended."""
+    assert old in LAMELLA, old
+    return LAMELLA.replace(old, new, 1) + extra
 
 
 def cmd(*parts, make=None) -> Callable[[Path], list[str]]:
@@ -199,6 +209,24 @@ CASES: list[Case] = [
     check(replace("v0 = 1.0", "gamma = 1.0\neta = 1e-5\nprefactor = 1e-3"), "friction.eta",
           "v0 = (gamma/eta)"),
     check(replace("thickness = 0.008", "thickness = 0.7"), "plate.thickness"),
+    # -- a lamella in a Hele-Shaw cell ------------------------------------------------------
+    check(lamella('kind = "flux"\nspeed = 0.2', 'kind = "pressure"\npressure = 4.0'),
+          "drive.pressure", "(0, 4)", "blows through"),
+    check(lamella('kind = "flux"\nspeed = 0.2', 'kind = "pressure"\npressure = 7.5'),
+          "drive.pressure", "blows through"),
+    check(lamella("speed = 0.2", "speed = 1.0"), "drive.speed", "(0, 1)"),
+    check(lamella("speed = 0.2", "speed = -0.1"), "drive.speed", "(0, 1)"),
+    check(lamella(extra=PILLAR.replace("radius = 0.5", "radius = 1.0")), "pillar.radius",
+          "closes the channel"),
+    check(lamella(extra=PILLAR.replace("position = 2.5", "position = 1.3")), "pillar.position",
+          "must not overlap the starting lamella"),
+    check(lamella("[drive]\nkind = \"flux\"\nspeed = 0.2", "", PILLAR), "[pillar]",
+          "a [drive] with a pillar"),
+    check(BASE + "\n[drive]\npressure = 1.0\n", "[drive]", "a [cell] with a lamella"),
+    Case("lamella: run refuses a pressure that blows it through", cmd(
+        "run", "{s}", "--out", "{w}/r", make=scene(lamella(
+            'kind = "flux"\nspeed = 0.2', 'kind = "pressure"\npressure = 4.0'))), 2,
+         ["{w}/s.toml", "drive.pressure", "blows through"]),
     # -- sizes and numerical keys -----------------------------------------------------------
     check(add("mesh", "edge = 1e-4\nedge_min = 1e-5"), "mesh.edge", "max_vertices"),
     check(add("mesh", "edge_min = 1e-4\nedge_max = 0.002"), "mesh.edge_max", "max_vertices"),

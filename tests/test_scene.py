@@ -137,6 +137,9 @@ BAD = [
     ("a frame without frame", "[frame]\ncontour = \"c.csv\"\n", "frame",
      'geometry.kind = "frame"'),
     ("frame instant after the pinch", "[frame]\nt_minus_tp = 0.1\n", "frame.t_minus_tp", "< 0"),
+    ("a cell without hele_shaw", "[cell]\nwidth = 2.0\n", "cell", 'geometry.kind = "hele_shaw"'),
+    ("a drive without a cell", "[drive]\npressure = 1.0\n", "[drive]", "a [cell]"),
+    ("a pillar without a cell", "[pillar]\nradius = 0.5\n", "[pillar]", "a [cell]"),
 ]
 
 

@@ -38,18 +38,20 @@ def touching(mesh: Mesh, wall: Wall, tol: float) -> np.ndarray:
 
 
 def spb_birth(mesh: Mesh, wall: Wall, touch: np.ndarray) -> Mesh:
-    """The film that touched ``wall`` at the vertices ``touch`` (some on its border),
-    with an SPB there (module docstring): every facet of a touching vertex cut off, the
-    film's new border there projected onto the wall and on its constraint (its end
-    vertices keep their mirrors). Raises :class:`WallContactError` when the cut would not
-    leave a disc (the film touching the wall away from its border, or in two places)."""
+    """The film that touched ``wall`` at the vertices ``touch`` (at its border, or next
+    to it: beside an SPB on the wall already), with an SPB there (module docstring):
+    every facet of a touching vertex cut off, the film's new border there projected onto
+    the wall and on its constraint (its end vertices keep their constraints: a mirror, or
+    the plate, where the vertex becomes a junction). Raises :class:`WallContactError`
+    when the cut would not leave a disc (the film touching the wall away from its
+    border, or in two places)."""
     if wall.label not in mesh.labels:
         raise WallContactError(f"the film declares no constraint {wall.label!r}")
     succ = _border_loop(mesh)
-    if not any(int(v) in succ for v in touch):
+    doomed = np.isin(mesh.faces, touch).any(axis=1)
+    if not any(int(v) in succ for v in np.unique(mesh.faces[doomed])):
         raise WallContactError(f"the film touches the {wall.label} away from its border "
                                f"(vertex id {int(mesh.ids[touch[0]])})")
-    doomed = np.isin(mesh.faces, touch).any(axis=1)
     if doomed.all():
         raise WallContactError("the contact would remove the whole film")
     faces = mesh.faces[~doomed]

@@ -8,10 +8,9 @@ keep the mesh fit (:mod:`orchestrate.physics.remesh`); keep a snapshot of itself
 Evolver and go back to it (:meth:`Film.snapshot`, :meth:`Film.restore`). What the film
 asks of the wall it lies on is :class:`orchestrate.physics.wall.Wall`'s, and of the
 system it belongs to (which SPB vertices move) the system's ``moving``; the counters it
-carries between steps are the run state's (``LoopState.steps_since_check``). A film may
-lie on several walls (each SPB chain on one, :mod:`.topology`) and have a gas body
-behind it (a declared drive, :mod:`.gas`). Lengths in ``R`` (the scene's length unit),
-speeds in ``v0``, times in ``R/v0``; areas in ``R^2`` for the stored part of the film.
+carries between steps are the run state's (``LoopState.steps_since_check``); its walls'
+chains :mod:`.topology`'s, its drive's gas :mod:`.gas`'s. Lengths in ``R`` (the scene's
+length unit), speeds in ``v0``, times in ``R/v0``; areas in ``R^2`` for the stored part.
 """
 
 from __future__ import annotations
@@ -95,7 +94,7 @@ class Film:
         self.gas_body = gas
         self.junction = junction
         self.gas: tuple[float, float] = (0.0, 0.0)  # (volume, p_E) of the relaxed film
-        self.clock = 0.0  # the time (R/v0) of the film a move starts from: the step's
+        self.clock = 0.0  # the time (R/v0) at the start of the move: the step's
         self.law = scene.friction.law if scene.friction else None
         self.mesh: Mesh
         self.chains: list[SpbChain] = []
@@ -175,9 +174,9 @@ class Film:
         speed = np.array([self.law.speed(c) for c in cos])
         vel = speed[:, None] * normal if len(idx) else np.zeros((0, 3))
         if self.topology.junctions:  # a vertex on two walls: along their shared curve
-            force = np.concatenate([ca.force for ca in self.contacts])[flat]
-            vel, _ = self.topology.junction_velocities(self.walls, self.mesh.points, vel,
-                                                       force, self.law.speed, self.junction)
+            vel, _ = self.topology.junction_velocities(
+                self.walls, self.mesh.points, vel, np.concatenate(
+                    [ca.force for ca in self.contacts])[flat], self.law.speed, self.junction)
         return self.mesh.points[idx].copy(), vel, local_edge_length(self.mesh, idx)
 
     def cos_psi_all(self) -> np.ndarray:
@@ -188,10 +187,8 @@ class Film:
     def dissipation_rate(self) -> float:
         """``sum_i v_i cos(Psi_i) l_i`` over the moving SPB vertices (``R^2`` per ``R/v0``,
         per unit tension): the rate at which the friction law dissipates area now."""
-        total = 0.0
-        for ca, mask in zip(self.contacts, self.topology.masks):
-            total += float(np.sum(self.law.dissipation(ca.cos_psi[mask]) * ca.length[mask]))
-        return total
+        vel = self.spb_state()[1] if self.topology.junctions else None
+        return self.topology.dissipation_rate(self.contacts, self.law, vel)
 
     def health(self, full: bool = True) -> Health:
         """The geometric health checks of the current film (scene ``[health]``)."""

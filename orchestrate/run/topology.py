@@ -108,6 +108,23 @@ class Topology:
                 out[j.at] = float(speed(np.array([cos[k]]))[0]) * shared_tangent(normals)
         return out, cos
 
+    def dissipation_rate(self, contacts: list, law, vel: np.ndarray | None) -> float:
+        """``sum_i v_i cos(Psi_i) l_i`` over the moving vertices (``contacts``: the film's
+        contact angles, chain by chain; ``law`` the friction law); a junction by ``F . v``
+        (``vel``: the moving vertices' velocities, needed only with junctions)."""
+        total = 0.0
+        for c, (ca, mask) in enumerate(zip(contacts, self.masks)):
+            if self.junctions:
+                mask = mask.copy()
+                for j in self.junctions:
+                    if self.where[j.at, 0] == c:
+                        mask[self.where[j.at, 1]] = False
+            total += float(np.sum(law.dissipation(ca.cos_psi[mask]) * ca.length[mask]))
+        if self.junctions:
+            force = np.concatenate([ca.force for ca in contacts])[self.flat]
+            total += sum(float(force[j.at] @ vel[j.at]) for j in self.junctions)
+        return total
+
     def within_walls(self, walls: tuple[Wall, ...], points: np.ndarray,
                      disp: np.ndarray) -> np.ndarray:
         """The displacements ``disp`` of the moving vertices made to keep each on its

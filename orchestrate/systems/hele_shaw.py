@@ -138,6 +138,13 @@ class Lamella(System):
         film.relax(force_check=True, min_sweeps=3)
 
     # -- events and the end ---------------------------------------------------------
+    def on_failure(self, film: Film, state: LoopState, attempt: Attempt,
+                   remedies: int) -> Event | None:
+        """A film pressed on the pillar before its contact was seen: the contact."""
+        if self.passage is None:
+            return None
+        return self.passage.on_failure(film, state, attempt.result.dt)
+
     def after_step(self, film: Film, state: LoopState, row: dict) -> list[Event]:
         """The pillar's events (contact, detachment, division); the end at ``t_max``, or
         a lamella without a drive at rest (every ``|cos Psi|`` below

@@ -70,7 +70,10 @@ class PillarPassage:
     def events(self, film: Film, state: LoopState, row: dict) -> list[Event]:
         cs = state.system
         if cs.phase == "approach":
-            return self._contact(film, state)
+            return self._contact(film, state, state.prev_tau, state.tau)
+        again = self._pressed(film, state)
+        if again is not None:
+            return [again]
         if cs.phase == "contact":
             joined = self._junction(film, state)
             if joined is not None:
@@ -91,18 +94,51 @@ class PillarPassage:
             cs.corner_speed = (z - cs.corner_z) / (state.tau - state.prev_tau)
         cs.corner_z = z
 
+    def on_failure(self, film: Film, state: LoopState, dt: float) -> Event | None:
+        """A step whose film pressed on the pillar before the contact was seen (its
+        relaxation, held by the pillar's face, did not converge): the contact, now; or,
+        later, the film pressed on the pillar beside its SPB."""
+        if state.system.phase == "approach":
+            found = self._contact(film, state, state.tau, state.tau + dt)
+            return found[0] if found else None
+        if state.system.phase in ("contact", "wrapping"):
+            return self._pressed(film, state)
+        return None
+
+    def _pressed(self, film: Film, state: LoopState) -> Event | None:
+        """Film beside the pillar's SPB pressed onto the pillar (where the SPB meets the
+        plate, the film there wedged between them): it joins the SPB, as at the
+        contact (a plate SPB vertex it reaches becomes the junction)."""
+        touch = touching(film.mesh, self.wall, TOUCH)
+        if not len(touch) or state.system.phase not in ("contact", "wrapping"):
+            return None
+        try:
+            cut = spb_birth(film.mesh, self.wall, touch)
+        except WallContactError as exc:
+            return Event(EventKind.STOP, "pressed on the pillar", ending="failed",
+                         status=f"the film pressed on the pillar at step {state.step}: {exc}")
+        if state.system.phase == "contact" and (cut.on_constraint("plate") &
+                                                cut.on_constraint(self.wall.label)).any():
+            state.system.phase = "wrapping"
+        why = f"the film beside the pillar's SPB touched the pillar at step {state.step}"
+        log.info("%s (%d vertices): it joins the SPB", why, len(touch))
+        return Event(EventKind.WALL_CONTACT, why, cut, fmt.CONTACT_FILM,
+                     f"the film after it touched the pillar again at step {state.step}")
+
     # -- the events -----------------------------------------------------------------
-    def _contact(self, film: Film, state: LoopState) -> list[Event]:
+    def _contact(self, film: Film, state: LoopState, t0: float, t1: float) -> list[Event]:
+        """The contact in the step from ``t0`` to ``t1`` (the corner's position and speed
+        recorded at ``t0``)."""
         cs, mesh = state.system, film.mesh
         touch = touching(mesh, self.wall, TOUCH)
         if not len(touch):
             return []
         face = self.wall.z0 - self.wall.radius
-        # the corner left z_prev at the speed of the step before: it reached the face
-        # (dz / speed) after the step's start, within the step
+        # the corner left z(t0) at the speed of the step before: it reached the face
+        # (dz / speed) after t0, within the step
         lead = (face - cs.corner_z) / cs.corner_speed if cs.corner_speed > 0 else 0.0
-        cs.tau_contact = min(max(state.prev_tau + lead, state.prev_tau), state.tau) \
-            if math.isfinite(lead) and math.isfinite(state.prev_tau) else state.tau
+        cs.tau_contact = min(max(t0 + lead, t0), t1) \
+            if math.isfinite(lead) and math.isfinite(t0) else t1
         cs.phase = "contact"
         z = mesh.points[touch, 2]
         why = (f"the film touched the pillar at step {state.step}, t = "
