@@ -51,3 +51,24 @@ def test_carry_along_respects_mirrors_and_decays():
     free = ~on_z
     np.testing.assert_allclose(mags[free], 0.01 * (1 - d[free] / 0.2), rtol=1e-12)
     assert d[np.argmin(mags)] == d.max()
+
+
+def test_a_rigid_carry_moves_every_vertex_with_its_nearest_spb_vertex():
+    # the lamella's: a film translating as a whole (mesh.carry = "rigid"); a vertex on a
+    # mirror keeps sliding on it (the move's component off it removed)
+    from orchestrate.physics.hele_shaw_mesh import cell_mirrors, flat_lamella
+
+    mesh = flat_lamella(2.0, 1.0, 0.25)
+    (chain,) = spb_chains(mesh, mirrors=cell_mirrors(2.0))
+    disp = np.zeros((len(chain.vertices), 3))
+    disp[:, 2] = np.linspace(0.01, 0.02, len(chain.vertices))  # along the channel
+    c = carry_along(mesh, chain.vertices, disp, 10.0, rigid=True, mirrors=cell_mirrors(2.0))
+    free = np.setdiff1d(np.arange(len(mesh.points)), chain.vertices)
+    assert sorted(c.index) == sorted(free)  # every free vertex, however far
+    spb = mesh.points[chain.vertices]
+    for i, d in zip(c.index, c.displacement):
+        nearest = np.argmin(np.linalg.norm(spb - mesh.points[i], axis=1))
+        assert np.array_equal(d, disp[nearest])  # the whole move, not a fraction
+    decaying = carry_along(mesh, chain.vertices, disp, 0.3, mirrors=cell_mirrors(2.0))
+    assert len(decaying.index) < len(free)
+    assert np.all(np.abs(decaying.displacement[:, 2]) < disp[:, 2].max())

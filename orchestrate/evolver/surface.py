@@ -332,13 +332,13 @@ class Surface:
         # on a plate: contacts pinned by a convergence check are released first (an edge
         # at a fixed vertex may not be deleted), the new vertices held above the plate
         # (and off every other one-sided wall)
-        release = "".join(f"{w.release}; " for w in self._sided)
-        hold = "".join(f"; {w.hold}" for w in self._sided)
+        cmd = _one_line(f"quiet on; remesh_edges({edge_min:.17g}, {edge_max:.17g}, "
+                        f"{needle:.17g}, {near:.17g}, {near_y:.17g})", "; ".join(
+                            [w.hold for w in self._sided] + ["quiet off"]))
+        if self._sided:  # on one line where it fits (Evolver splits a long one)
+            cmd = _one_line("; ".join(w.release for w in self._sided), cmd)
         try:
-            out = self._run(release +
-                            f"quiet on; remesh_edges({edge_min:.17g}, {edge_max:.17g}, "
-                            f"{needle:.17g}, {near:.17g}, {near_y:.17g})" +
-                            hold + "; quiet off")
+            out = self._run(cmd)
         except EvolverError as exc:
             if any(w in p for p in exc.problems for w in BROKEN_BY_DELETE):
                 raise RemeshBroke(str(exc).splitlines()[0], command=exc.command,

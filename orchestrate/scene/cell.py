@@ -67,12 +67,14 @@ class Drive:
     kind: str = _f("pressure", '"pressure" (the gas behind the lamella at h Δp/γ = '
                                'pressure) or "flux" (gas pushed in at Q = speed h W)',
                    lambda s: s in DRIVE_KINDS)
-    pressure: float = _f(0.0, f"a number in (0, {BLOW_THROUGH:g}) (h Δp/γ; at 4 the lamella "
-                              "is the semicircle tangent to the plates, Psi = 0, and above "
-                              "it no arc fits in the gap: the lamella blows through)",
+    pressure: float = _f(0.0, f"a number in (0, {BLOW_THROUGH:g}) (h Δp/γ of kind = "
+                              '"pressure"; at 4 the lamella is the semicircle tangent to the '
+                              "plates, Psi = 0, and above it no arc fits in the gap: the "
+                              "lamella blows through)",
                          lambda p: p == 0 or 0 < p < BLOW_THROUGH)  # 0: not given
-    speed: float = _f(0.0, "a number in (0, 1) (V = Q/(hW) in v0: the steady lamella's "
-                           "speed; V = 1 would need h Δp/γ = 4, where it blows through)",
+    speed: float = _f(0.0, 'a number in (0, 1) (V = Q/(hW) in v0 of kind = "flux": the '
+                           "steady lamella's speed; V = 1 would need h Δp/γ = 4, where it "
+                           "blows through)",
                       lambda v: v == 0 or 0 < v < 1)  # 0: not given (check_cell)
 
 

@@ -112,19 +112,21 @@ def report(scene: Scene) -> str:
     lines = ["", "# --- what a run of this scene uses ---"]
     if scene.friction is not None:
         f, unit = scene.friction, scene.time_unit
+        key, length = scene.length_key, scene.length_symbol
         if f.gamma:
             how = (f"prefactor = {f.prefactor:g}: v0 = (gamma/eta)(2/A)^(1/n) with n = "
                    f"{f.exponent}" if not (f.terms or f.table) else
                    "and the law: v0 = (gamma/eta) Ca_max, the speed where f = 2 gamma")
             lines += [f"# v0 = {scene.v0:.6g} m/s, from gamma = {f.gamma:g} N/m, eta = "
                       f"{f.eta:g} Pa s, {how}",
-                      "# geometry.ring_radius is therefore in metres (v0 is in m/s); "
-                      f"R = {scene.geometry.ring_radius:g} m",
-                      f"# time unit R/v0 = {unit:.6g} s: every time in the outputs is in it"]
+                      f"# {key} is therefore in metres (v0 is in m/s); "
+                      f"{length} = {scene.length_unit:g} m",
+                      f"# time unit {length}/v0 = {unit:.6g} s: every time in the outputs is "
+                      "in it"]
         else:
-            lines += [f"# v0 = {scene.v0:g} (ring_radius units per time unit); "
-                      f"R = {scene.geometry.ring_radius:g} in your length unit",
-                      f"# time unit R/v0 = {unit:.6g}: every time in the outputs is in it"]
+            lines += [f"# v0 = {scene.v0:g} ({key.split('.')[1]} units per time unit); "
+                      f"{length} = {scene.length_unit:g} in your length unit",
+                      f"# time unit {length}/v0 = {unit:.6g}: every time in the outputs is in it"]
     else:
         lines.append("# no [friction]: a static solve (relax, report area, neck, stability)")
     if scene.plate is not None:

@@ -17,6 +17,12 @@ and compares:
 Neither has a time error once steady (a rigid translation), so the errors are the mesh's.
 Writes ``convergence.csv`` and ``convergence.md`` (the relative errors and the observed
 orders ``log2(e_k / e_(k+1))``).
+
+With ``--pillar`` it also runs the passage past the pillar, ``runs/lamella_pillar_n23.toml``
+with only its mesh changed (``PILLAR_ROWS`` rows over ``h/2``, ``edge_max = 1.5 edge``,
+``edge_min = 0.28 edge``), and writes ``pillar.md``: ``contact_t``, ``detach_t``, the
+pressure peak, each mesh's change from the coarser one and the order that pair of
+changes implies for an error ``C h^p``.
 """
 
 from __future__ import annotations
@@ -104,10 +110,72 @@ def markdown(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+#: The passage breaks down just after the contact on finer meshes (measured: 12 and 16
+#: rows, a sliver or Evolver's volume projection within 0.12 h/v0 of the contact).
+PILLAR_ROWS = (4, 6, 8)
+
+
+def pillar_study(out: Path, rows: tuple[int, ...] = PILLAR_ROWS) -> list[dict]:
+    """The pillar's passage at each mesh: its summary's times and pressure peak."""
+    out.mkdir(parents=True, exist_ok=True)
+    result = []
+    for r in rows:
+        edge = 1.0 / (r * math.sqrt(3.0))
+        tag = f"pillar_rows{r}"
+        scene = scene_variant(ROOT / "runs" / "lamella_pillar_n23.toml", {"mesh": {
+            "edge": edge, "edge_max": 1.5 * edge, "edge_min": 0.28 * edge},
+            "output": {"snapshot_spacing": 1.0}}, tag, out / f"{tag}.toml")
+        proc = subprocess.run([sys.executable, "-m", "orchestrate", "run", str(scene), "--out",
+                               str(out / tag), "--force", "--quiet"], cwd=ROOT)
+        if proc.returncode not in (0, 1):  # 1: a run a health check stopped, a result too
+            raise RuntimeError(f"{scene}: exit {proc.returncode}")
+        s = json.loads((out / tag / "summary.json").read_text())
+        result.append({"rows": r, "edge": edge, "outcome": s["outcome"] or s["ending"],
+                       "contact_t": s["contact_t"], "detach_t": s["detach_t"],
+                       "pressure_peak": s["pressure_peak"], "steps": s["steps"],
+                       "cpu_s": s["cpu_s"]})
+    return result
+
+
+def implied_order(h: list[float], f: list[float]) -> float:
+    """``p`` with ``f(h) = f* + C h^p`` through three values: the root of
+    ``(h0^p - h1^p) / (h1^p - h2^p) = (f0 - f1) / (f1 - f2)``."""
+    from scipy.optimize import brentq
+
+    ratio = (f[0] - f[1]) / (f[1] - f[2]) if f[1] != f[2] else math.inf
+    g = (lambda q: (h[0] ** q - h[1] ** q) / (h[1] ** q - h[2] ** q) - ratio)
+    try:
+        return brentq(g, 0.05, 8.0)
+    except ValueError:  # no such p: not monotone, or beyond
+        return math.nan
+
+
+def pillar_markdown(rows: list[dict]) -> str:
+    h = [r["edge"] for r in rows]
+    lines = ["| rows | edge | outcome | contact_t | detach_t | pressure peak | steps | CPU s |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['rows']} | {r['edge']:.4f} | {r['outcome']} | "
+                     + " | ".join("-" if r[k] is None else f"{r[k]:.5f}"
+                                  for k in ("contact_t", "detach_t", "pressure_peak"))
+                     + f" | {r['steps']} | {r['cpu_s']:.1f} |")
+    if len(rows) == 3 and all(r[k] is not None for r in rows
+                              for k in ("contact_t", "detach_t", "pressure_peak")):
+        lines.append("| implied order | | | " + " | ".join(
+            f"{implied_order(h, [r[k] for r in rows]):.2f}"
+            for k in ("contact_t", "detach_t", "pressure_peak")) + " | | |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--out", type=Path, default=ROOT / "runs" / "lamella_convergence")
+    p.add_argument("--pillar", action="store_true", help="also the passage past the pillar")
     a = p.parse_args(argv)
+    if a.pillar:
+        text = pillar_markdown(pillar_study(a.out))
+        (a.out / "pillar.md").write_text(text)
+        print(text, end="")
     rows = study(a.out)
     with open(a.out / "convergence.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))

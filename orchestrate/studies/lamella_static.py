@@ -1,9 +1,12 @@
 """Static lamellae in the Hele-Shaw cell solved by Evolver, against the exact arc
 (:mod:`orchestrate.physics.lamella`), and their convergence in the edge length.
 
-Usage (writes the tables of docs/lamella.md, "Static validation"; a few CPU seconds)::
+Usage (the tables of docs/lamella.md, "Static validation"; a few CPU seconds)::
 
-    python -m orchestrate.studies.lamella_static [--edges 0.144 0.0722 0.0361]
+    python -m orchestrate.studies.lamella_static --out runs/lamella_static \
+        [--edges 0.144 0.0722 0.0361]
+
+writes ``static.md`` (the four tables, printed too) into ``--out``.
 
 Each solve holds the SPB on the plate at ``z = start`` and relaxes the lamella with
 Newton sweeps until ``cos Psi`` stops changing:
@@ -116,18 +119,25 @@ def _table(rows: list[dict], keys: list[str]) -> str:
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--edges", type=float, nargs="+", default=list(EDGES))
+    ap.add_argument("--out", type=Path, default=Path("runs/lamella_static"))
     args = ap.parse_args(argv)
+    parts = []
     with tempfile.TemporaryDirectory(prefix="lamella-") as tmp:
         for pressure in (1.0, 3.0):
             rows = [held_pressure(Path(tmp), pressure, e) for e in args.edges]
-            print(f"\nSPB held, pressure P = {pressure:g} (c = {pressure / 4:g}): errors\n")
-            print(_table(rows, ["shape", "area", "cos_psi_mean", "cos_psi_inner",
-                                "cos_psi_max", "area_gradient_mean"]))
+            parts.append(f"SPB held, pressure P = {pressure:g} (c = {pressure / 4:g}): errors\n\n"
+                         + _table(rows, ["shape", "area", "cos_psi_mean", "cos_psi_inner",
+                                         "cos_psi_max", "area_gradient_mean"]))
         for c in (0.25, 0.75):
             rows = [held_volume(Path(tmp), c, e) for e in args.edges]
-            print(f"\nSPB held, volume of the arc c = {c:g} (P = {4 * c:g}): errors\n")
-            print(_table(rows, ["pressure", "cos_psi_mean"]))
-            print(f"\n(the prescribed volume is met to {max(abs(r['volume']) for r in rows):.0e})")
+            parts.append(f"SPB held, volume of the arc c = {c:g} (P = {4 * c:g}): errors\n\n"
+                         + _table(rows, ["pressure", "cos_psi_mean"]) +
+                         f"\n\n(the prescribed volume is met to "
+                         f"{max(abs(r['volume']) for r in rows):.0e})")
+    text = "\n\n".join(parts) + "\n"
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "static.md").write_text(text)
+    print(text, end="")
 
 
 if __name__ == "__main__":

@@ -58,8 +58,10 @@ class LamellaState(SystemState):
     prev_spb: float = math.nan  # the plate SPB's mean z at the step before
     tau_contact: float = math.nan
     tau_detach: float = math.nan
-    corner_z: float = math.nan  # z of the corner on x = 0 and mid-gap at the step before
+    corner_at: float = math.nan  # z of the corner on x = 0 and mid-gap at the step before
     corner_speed: float = math.nan  # its speed over that step (v0)
+    wrap_at: float = math.nan  # the pillar SPB's wrap angle at the step before (deg)
+    wrap_speed: float = math.nan  # its rate over that step (deg per h/v0)
     outcome: str = ""
     pressure_peak: float = math.nan
     last: dict | None = None  # the last row's measurements the summary quotes

@@ -15,12 +15,14 @@ events (:mod:`orchestrate.physics.wall_contact` does the cuts):
   end on ``x = 0`` close in on the pillar's foot: the film's border on ``x = 0`` between
   them contracts into the junction of the two SPBs, which moves along the foot circle;
 * ``detached`` (``DETACHED``): the pillar's SPB reaches the mirror ``x = 0`` behind the
-  pillar (within one SPB edge): the SPB meets its mirror image (two SPBs collide);
-* ``divided`` (``DIVIDED``): a vertex of the film off the pillar reaches ``x = 0``
-  downstream of the pillar (within one edge) first: lamella division.
+  pillar (within one local edge, with the film beside it): the SPB meets its mirror
+  image (two SPBs collide);
+* ``divided`` (``DIVIDED``): film away from the pillar (more than ``AWAY`` edges) reaches
+  ``x = 0`` downstream of it first: lamella division.
 
-Either reconnection ends the passage (``detach_t``) and the run. Lengths in ``h``, times
-in ``h/v0``.
+Either reconnection ends the passage (``detach_t``) and the run: the film after it (the
+lamella leaving the pillar, or the film left around it) is not simulated.
+Lengths in ``h``, times in ``h/v0``.
 """
 
 from __future__ import annotations
@@ -47,6 +49,9 @@ TOUCH = 1e-7
 #: An SPB edge from the junction running within this slope of the other wall (gap over
 #: length: 0.25, 14 degrees) has reached it: the SPBs zip together there.
 ZIP = 0.25
+#: Film within this many local edges of the pillar that reaches x = 0 behind it is the
+#: film beside the pillar's SPB, reaching the mirror with it: a detachment, not a division.
+AWAY = 2.0
 
 
 class PillarPassage:
@@ -88,11 +93,14 @@ class PillarPassage:
 
     @staticmethod
     def recorded(state: LoopState, row: dict) -> None:
-        """After the step: the corner's position and speed (the contact's time)."""
-        cs, z = state.system, row["corner_z"]
-        if math.isfinite(cs.corner_z) and math.isfinite(z) and state.tau > state.prev_tau:
-            cs.corner_speed = (z - cs.corner_z) / (state.tau - state.prev_tau)
-        cs.corner_z = z
+        """After the step: the corner's position and speed (the contact's time), the
+        wrap angle's speed (the detachment's)."""
+        cs, dt = state.system, state.tau - state.prev_tau
+        for key, attr in (("corner_z", "corner"), ("wrap_deg", "wrap")):
+            was, now = getattr(cs, f"{attr}_at"), row[key]
+            if math.isfinite(was) and math.isfinite(now) and dt > 0:
+                setattr(cs, f"{attr}_speed", (now - was) / dt)
+            setattr(cs, f"{attr}_at", now)
 
     def on_failure(self, film: Film, state: LoopState, dt: float) -> Event | None:
         """A step whose film pressed on the pillar before the contact was seen (its
@@ -136,7 +144,7 @@ class PillarPassage:
         face = self.wall.z0 - self.wall.radius
         # the corner left z(t0) at the speed of the step before: it reached the face
         # (dz / speed) after t0, within the step
-        lead = (face - cs.corner_z) / cs.corner_speed if cs.corner_speed > 0 else 0.0
+        lead = (face - cs.corner_at) / cs.corner_speed if cs.corner_speed > 0 else 0.0
         cs.tau_contact = min(max(t0 + lead, t0), t1) \
             if math.isfinite(lead) and math.isfinite(t0) else t1
         cs.phase = "contact"
@@ -217,7 +225,11 @@ class PillarPassage:
         return None
 
     def _reconnection(self, film: Film, state: LoopState) -> list[Event]:
-        """A detachment or a division: the film reaching ``x = 0`` behind the pillar."""
+        """A detachment or a division: the film reaching ``x = 0`` behind the pillar
+        (within one local edge). The pillar's SPB, or film within ``AWAY`` local edges of
+        the pillar (the film beside the SPB, which reaches the mirror with it): detached;
+        film farther from the pillar: divided. ``detach_t``: when the wrap angle would
+        have reached 180 degrees at its speed over the step before (within the step)."""
         mesh, cs = film.mesh, state.system
         p = mesh.points
         behind = (p[:, 2] > self.wall.z0) & ~mesh.on_constraint("mirror_x")
@@ -225,11 +237,14 @@ class PillarPassage:
         close = behind & (p[:, 0] < reach)
         if not close.any():
             return []
-        on_pillar = mesh.on_constraint(self.wall.label)
-        kind, outcome = (EventKind.DETACHED, "detached") if (close & on_pillar).any() else \
+        near = self.wall.gap(p) < AWAY * reach
+        kind, outcome = (EventKind.DETACHED, "detached") if (close & near).any() else \
             (EventKind.DIVIDED, "divided")
         cs.phase = cs.outcome = outcome
-        cs.tau_detach = state.tau
+        wrap = self.measure(film)[1]
+        lead = (180.0 - wrap) / cs.wrap_speed if cs.wrap_speed > 0 and math.isfinite(wrap) \
+            else 0.0
+        cs.tau_detach = state.tau + min(max(lead, 0.0), state.tau - state.prev_tau)
         v = int(np.flatnonzero(close)[0])
         why = (f"{'the pillar SPB' if outcome == 'detached' else 'an arm of the film'} reached "
                f"x = 0 behind the pillar at step {state.step}, t = {state.tau * self.unit:.6g} "

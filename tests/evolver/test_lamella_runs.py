@@ -97,6 +97,63 @@ def test_the_lamella_at_rest_settles_without_a_drive(tmp_path):
     assert np.ptp(ts["spb_position"]) < 1e-9
 
 
+def test_the_lamella_passes_the_pillar(quick_run, tmp_path):
+    """The draft pillar scene: the contact where the pillar-free lamella's front reaches
+    the pillar, the pillar's SPB born and wrapping it, the detachment behind it."""
+    run = quick_run("lamella_pillar_n23_quick")
+    free = tmp_path / "free"  # the same scene without its pillar, up to the contact
+    subprocess.run([sys.executable, "-m", "orchestrate", "run", str(scene_variant(
+        ROOT / "runs" / "lamella_pillar_n23_quick.toml", {"pillar": None, "stop": {
+            "t_max": 5.0}}, "free", tmp_path / "free.toml")), "--out", str(free), "--quiet"],
+        check=True, cwd=ROOT)
+    s = summary(run)
+    assert s["status"] == "ok: detached" and s["outcome"] == "detached", s["status"]
+    ts = pd.read_csv(run / "timeseries.csv")
+    fts = pd.read_csv(free / "timeseries.csv")
+    # the pillar-free lamella's front (its corner on x = 0 and mid-gap) reaches the
+    # pillar's face z = 2.5 - 0.5 at
+    arrival = float(np.interp(2.0, fts["corner_z"], fts["t"]))
+    dt = float(ts["dt"][(ts["t"] > s["contact_t"])].iloc[0])
+    # within a step (the acceptance); measured 3e-9 h/v0 of it: the corner's position and
+    # speed over the step before give the time the front reached the face
+    assert abs(s["contact_t"] - arrival) < dt, (s["contact_t"], arrival, dt)
+    assert abs(s["contact_t"] - arrival) < 1e-6
+    # before the contact the pillar changes nothing (its constraints idle): the pressure
+    # is the pillar-free lamella's step by step
+    before = ts[ts["t"] < s["contact_t"]].merge(fts, on="step", suffixes=("", "_free"))
+    assert len(before) > 50 and np.allclose(before["pressure"], before["pressure_free"],
+                                            rtol=1e-9, atol=1e-12)
+    # the passage: the film beside the pillar squeezed through W - 2a = h at about 2 V
+    # bends around it and the pressure rises far above the straight lamella's (measured
+    # 4.60 against 1.37); the SPB on the pillar wraps it until it meets x = 0 behind it
+    assert s["pressure_peak"] > 2 * s["exact_pressure"]
+    assert s["detach_t"] > s["contact_t"] + 3.0  # measured 5.4 h/v0 later
+    assert ts["wrap_deg"].max() > 140  # within one edge of 180 (measured 164)
+    spb = pd.read_csv(run / "spb.csv")
+    assert set(spb["wall"]) == {"plate", "pillar"}
+    assert (spb[spb["wall"] == "pillar"]["t"] >= s["contact_t"]).all()
+    phases = list(dict.fromkeys(ts["phase"]))  # (a row's phase is the step's, before its
+    assert phases == ["approach", "contact", "wrapping"], phases  # events: the last wraps)
+
+
+@pytest.mark.physics
+def test_the_passage_converges_with_the_mesh(tmp_path):
+    """contact_t, detach_t and the pressure peak at 4, 6, 8 rows (make lamella-convergence;
+    docs/lamella.md, "The pillar"): measured, contact_t second order (implied 2.2),
+    detach_t changing by 0.89 then 0.13 h/v0 (about 0.05 is the run's own sensitivity at
+    8 rows: a checkpoint's restart moved it so), the peak within 0.4 % of the finest; 12
+    and 16 rows break down just after the contact."""
+    rows = study.pillar_study(tmp_path)
+    assert [r["outcome"] for r in rows] == ["detached"] * 3
+    h = [r["edge"] for r in rows]
+    contact = [r["contact_t"] for r in rows]
+    assert study.implied_order(h, contact) > 1.5
+    detach = [r["detach_t"] for r in rows]
+    assert abs(detach[2] - detach[1]) < 0.5 * abs(detach[1] - detach[0])  # it converges
+    peaks = [r["pressure_peak"] for r in rows]
+    assert abs(peaks[0] / peaks[2] - 1) < 5e-3 and abs(peaks[1] / peaks[2] - 1) < 2e-3
+
+
 @pytest.mark.physics
 def test_speed_pressure_and_area_converge_at_second_order(tmp_path):
     """The table of docs/lamella.md (make lamella-convergence): at three edges, for

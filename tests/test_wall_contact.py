@@ -1,0 +1,120 @@
+"""A second wall without Evolver: the pillar (orchestrate/physics/wall.py UprightCylinder),
+an SPB born where the film touches it and the junction of two SPBs
+(orchestrate/physics/wall_contact.py), a film's chains on two walls and its junctions
+(orchestrate/run/topology.py), the junction's laws (orchestrate/physics/spb.py)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from analysis.kernel.friction import PowerLaw
+from fractions import Fraction
+from orchestrate.physics.hele_shaw_mesh import cell_mirrors, flat_lamella, on_arc
+from orchestrate.physics.lamella import QuarterArc
+from orchestrate.physics.pinch import check_disc
+from orchestrate.physics.spb import (junction_cos_psi, junction_velocity, shared_tangent,
+                                     spb_chains)
+from orchestrate.physics.wall import Plane, UprightCylinder
+from orchestrate.physics.wall_contact import WallContactError, junction, spb_birth, touching
+from orchestrate.run.topology import Topology
+
+A, ZP = 0.5, 1.5
+PILLAR = UprightCylinder(A, 0.0, ZP)
+
+
+def pressed_lamella(edge=0.125, c=0.34):
+    """The translating arc of cos Psi = ``c`` whose front (its corner on x = 0 and
+    mid-gap) rests on the pillar's upstream generator."""
+    arc = QuarterArc(c, 0.0)
+    return on_arc(flat_lamella(2.0, 0.0, edge, pillar=True),
+                  QuarterArc(c, ZP - A - arc.sagitta))
+
+
+def test_the_pillar_wall():
+    p = np.array([[0.0, 0.3, ZP - A], [A, 0.1, ZP], [0.3, 0.0, ZP + 0.4]])
+    assert np.allclose(PILLAR.gap(p), 0.0)
+    assert np.allclose(PILLAR.normal(p)[0], [0, 0, -1])  # upstream, out of the pillar
+    assert np.allclose(PILLAR.unroll(p)[:, 0] / A, [0.0, math.pi / 2, math.atan2(0.3, -0.4)])
+    q = PILLAR.project(np.array([[0.1, 0.2, 0.5]]))
+    assert PILLAR.gap(q)[0] == pytest.approx(0.0, abs=1e-15) and q[0, 1] == 0.2
+    d = PILLAR.move(p, np.tile([0.05, 0.02, 0.01], (3, 1)))
+    assert np.allclose(PILLAR.gap(p + d), 0.0, atol=1e-15)  # stays on the pillar
+    assert np.allclose(d[:, 1], 0.02)  # along the axis, freely
+
+
+def test_contact_at_the_corner_gives_birth_to_the_pillars_spb():
+    mesh = pressed_lamella()
+    touch = touching(mesh, PILLAR, 1e-9)
+    corner = np.flatnonzero(mesh.on_constraint("mirror_x") & mesh.on_constraint("midgap"))
+    assert list(touch) == list(corner)  # the bulge's tip: the only vertex on the pillar
+    born = spb_birth(mesh, PILLAR, touch)
+    check_disc(born)
+    assert len(born.faces) < len(mesh.faces) and len(born.points) == len(mesh.points) - 1
+    (chain,) = spb_chains(born, "pillar", cell_mirrors(2.0))
+    ends = {chain.mirror_start, chain.mirror_end}
+    assert ends == {"mirror_x", "midgap"}  # from the generator x = 0 to mid-gap
+    assert np.abs(PILLAR.gap(born.points[chain.vertices])).max() < 1e-15
+    # the plate's SPB is untouched
+    (plate,) = spb_chains(born, "plate", cell_mirrors(2.0))
+    assert len(plate.vertices) == len(spb_chains(mesh, "plate")[0].vertices)
+
+
+def test_a_contact_away_from_the_border_is_refused():
+    mesh = pressed_lamella()
+    p = mesh.points  # a vertex two rows from every border: its fan touches none
+    inner = np.flatnonzero((p[:, 0] > 0.4) & (p[:, 0] < 0.6) & (np.abs(p[:, 1] - 0.2) < 1e-9)
+                           | (p[:, 0] > 0.4) & (p[:, 0] < 0.6) & (np.abs(p[:, 1] - 0.3) < 1e-9))[:1]
+    assert len(inner) == 1
+    with pytest.raises(WallContactError, match="away from its border"):
+        spb_birth(mesh, PILLAR, inner)
+
+
+def joined_spbs():
+    """A lamella whose border on x = 0 below the pillar's SPB contracted into the
+    junction of the plate's and the pillar's SPBs, at the pillar's foot."""
+    mesh = pressed_lamella()
+    born = spb_birth(mesh, PILLAR, touching(mesh, PILLAR, 1e-9))
+    plate = spb_chains(born, "plate", cell_mirrors(2.0))[0]
+    pillar = spb_chains(born, "pillar", cell_mirrors(2.0))[0]
+    e = plate.vertices[-1] if plate.mirror_end == "mirror_x" else plate.vertices[0]
+    p = pillar.vertices[0] if pillar.mirror_start == "mirror_x" else pillar.vertices[-1]
+    return junction(born, int(e), int(p), np.array([0.0, 0.0, ZP - A]), ("plate", "pillar"))
+
+
+def test_the_junction_joins_the_two_spbs_at_the_foot():
+    joined = joined_spbs()
+    check_disc(joined)
+    both = np.flatnonzero(joined.on_constraint("plate") & joined.on_constraint("pillar"))
+    assert len(both) == 1 and np.allclose(joined.points[both[0]], [0, 0, ZP - A])
+    assert not joined.on_constraint("mirror_x")[both[0]]  # it leaves x = 0 along the foot
+    walls = (Plane(0.0), PILLAR)
+    top = Topology.of(joined, walls, lambda ch: ch.movable(joined), cell_mirrors(2.0))
+    assert [c.wall for c in top.chains] == ["plate", "pillar"]
+    assert len(top.junctions) == 1
+    j = top.junctions[0]
+    assert top.movable[j.at] == both[0] and list(top.movable).count(both[0]) == 1  # moves once
+    assert j.walls == (0, 1) and len(j.neighbours) == 2  # one neighbour along each chain
+    # a move along the foot keeps it on both walls
+    disp = np.zeros((len(top.movable), 3))
+    disp[j.at] = [0.05, 0.01, 0.02]
+    out = top.within_walls(walls, joined.points, disp)
+    q = joined.points[both[0]] + out[j.at]
+    assert abs(q[1]) < 1e-15 and abs(PILLAR.gap(q[None])[0]) < 1e-15
+
+
+def test_the_junctions_laws():
+    n_plate, n_pillar = np.array([0.0, 1.0, 0.0]), np.array([0.0, 0.0, -1.0])
+    normals = np.stack([n_plate, n_pillar])
+    t = shared_tangent(normals)
+    assert np.allclose(np.abs(t), [1, 0, 0])  # the foot circle, at the upstream generator
+    # "force": a film pulling straight off both walls leaves it at rest; one pulling
+    # along the foot moves it there at the friction law's speed
+    assert junction_cos_psi(np.array([0.0, 0.3, -0.4]), normals) == pytest.approx(0.0)
+    c = junction_cos_psi(0.2 * t + np.array([0.0, 0.1, 0.0]), normals)
+    assert c == pytest.approx(0.2 / math.hypot(0.2, 0.1))
+    law = PowerLaw(Fraction(2, 3))
+    assert float(law.speed(np.array([c]))[0]) == pytest.approx(c ** 1.5)
+    # "neighbours": their mean velocity, projected on the foot
+    v = junction_velocity(np.array([[0.3, 0.0, 0.5], [0.1, 0.2, 0.0]]), normals)
+    assert np.allclose(v, (0.2 * t[0]) * t)
