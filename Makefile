@@ -210,9 +210,9 @@ rod-convergence: runs/rod_convergence/convergence.md ## the rod's climb against 
 runs/rod_convergence/convergence.md: $(CODE) runs/rod_n12.toml runs/rod_n23.toml runs/rod_n1.toml | setup
 	$(PY) -m orchestrate.studies.rod_convergence --out $(@D)
 
-lamella-convergence: runs/lamella_convergence/convergence.md ## the translating lamella against the exact one at three edges, n = 1/2, 2/3, 1 (~1 CPU min)
-runs/lamella_convergence/convergence.md: $(CODE) runs/lamella_n23.toml runs/lamella_flux_n23.toml | setup
-	$(PY) -m orchestrate.studies.lamella_convergence --out $(@D)
+lamella-convergence: runs/lamella_convergence/convergence.md ## the translating lamella against the exact one at three edges, n = 1/2, 2/3, 1, and the pillar's passage at three meshes (~1 CPU min)
+runs/lamella_convergence/convergence.md: $(CODE) runs/lamella_n23.toml runs/lamella_flux_n23.toml runs/lamella_pillar_n23.toml | setup
+	$(PY) -m orchestrate.studies.lamella_convergence --pillar --out $(@D)
 
 STUDIES := euler_dt heun_dt adaptive relax mesh ab2 max_move
 accuracy: runs/accuracy/report.md ## what accuracy costs: sweeps of dt, integrator, tolerances, mesh (~8 min on 2 cores, 15 CPU min)
@@ -234,7 +234,7 @@ runs/separation/separation.md: $(foreach s,$(SEPARATION),runs/separation_$(s)/sw
 	    --out $(@D) >/dev/null
 	@cat $@
 
-lamella-sweep: runs/lamella_sweep/table.md ## the pillar's radius against the flux: contact, pressure peak, how the passage ends (draft, ~2 CPU min)
+lamella-sweep: runs/lamella_sweep/table.md ## the pillar's radius against the flux: contact, pressure peak, how the passage ends (draft, ~0.5 CPU min)
 runs/lamella_sweep/sweep.csv: runs/studies/lamella/pillar_sweep.toml runs/lamella_pillar_n23_quick.toml $(CODE) | setup
 	$(STUDY_SWEEP)
 runs/lamella_sweep/table.md: runs/lamella_sweep/sweep.csv $(ANALYSIS)
