@@ -201,10 +201,10 @@ def lamella_figure(run_dirs: Sequence[Path | str], out: Path | str, instants: in
         raise ValueError("the lamella figure needs at least one run directory")
     first = runs[0]
     shown = _instants(first, instants)
-    fig = style.figure(style.DOUBLE, 6.4)
+    fig = style.figure(style.DOUBLE, 5.0)
     with style.style():
         cols = max(len(shown), 2)
-        grid = fig.add_gridspec(2, cols, height_ratios=[2.0, 1.2], hspace=0.4, wspace=0.45)
+        grid = fig.add_gridspec(2, cols, height_ratios=[1.6, 1.2], hspace=0.35, wspace=0.45)
         span = 1.3 * first.width / 2
         for k, step in enumerate(shown):
             ax = fig.add_subplot(grid[0, k])
