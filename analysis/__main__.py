@@ -54,7 +54,7 @@ from pathlib import Path
 from analysis import martini
 from analysis.fit_checks import FitRefused
 from analysis.figures import render3d
-from analysis.runformat import make_output_dir
+from analysis.kernel.runformat import make_output_dir
 from analysis.units import MS_PER_UNIT_EXPERIMENT, RADIUS_MM_EXPERIMENT
 
 log = logging.getLogger("analysis")

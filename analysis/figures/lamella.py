@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 from matplotlib import animation
 
-from analysis import runformat as fmt
+from analysis.kernel import runformat as fmt
 from analysis.figures import style
 from analysis.snapshot import read as read_snapshot
 

@@ -21,8 +21,8 @@ the lamella translating (``outcome = "translating"``); the exact translating lam
 (:mod:`orchestrate.physics.lamella`) is in the summary beside the run's values.
 
 Start: the flat lamella at ``cell.start`` relaxed with its SPB held (under a pressure,
-the arc of radius ``2h/P``). Records: :data:`analysis.runformat.LAMELLA_TIMESERIES_COLUMNS`
-and ``LAMELLA_SPB_COLUMNS``; the summary :data:`analysis.runformat.LAMELLA_SUMMARY_KEYS`.
+the arc of radius ``2h/P``). Records: :data:`analysis.kernel.runformat.LAMELLA_TIMESERIES_COLUMNS`
+and ``LAMELLA_SPB_COLUMNS``; the summary :data:`analysis.kernel.runformat.LAMELLA_SUMMARY_KEYS`.
 Lengths in ``h``, times in ``h/v0``, pressures ``h Δp / γ``.
 """
 
@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analysis import runformat as fmt
+from analysis.kernel import runformat as fmt
 from orchestrate.evolver.hele_shaw_render import PillarGeometry, render_hele_shaw
 from orchestrate.evolver.surface import Surface
 from orchestrate.physics import lamella

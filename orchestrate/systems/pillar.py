@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-from analysis import runformat as fmt
+from analysis.kernel import runformat as fmt
 from orchestrate.physics.pinch import PinchError
 from orchestrate.physics.remesh import local_edge_length
 from orchestrate.physics.wall_contact import WallContactError, junction, spb_birth, touching
