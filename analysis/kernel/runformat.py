@@ -180,7 +180,8 @@ LAMELLA_TIMESERIES_COLUMNS: tuple[Column, ...] = (
     Column("step", "", "step number (0: the film at the start)"),
     Column("t", "h/v0", "simulated time"),
     Column("dt", "h/v0", "the step just taken"),
-    Column("phase", "text", "approach, then (a pillar) contact, wrapping, detached or divided"),
+    Column("phase", "text", "approach, then (a pillar) contact, wrapping (the run ends at "
+                            "the detachment or the division)"),
     Column("pressure", "", "h Δp / γ of the gas behind the lamella (2 h p_Evolver; the "
                            "fixed one or, under a flux, Evolver's Lagrange multiplier)"),
     Column("gas_volume", "h^3", "gas behind the quarter lamella, from z = 0"),

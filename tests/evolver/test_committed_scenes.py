@@ -36,6 +36,13 @@ def test_quick_twin_runs_and_is_read_by_the_analysis(quick_run, name, tmp_path):
         assert summary["status"].startswith(("ok", "stopped at t_max")), summary["status"]
         assert len(ts) > 1 and ts["step"].is_monotonic_increasing
         return
+    if kind(name).startswith("hele_shaw"):  # its own columns (runformat.LAMELLA_*)
+        from analysis.figures.lamella import load_lamella_run
+
+        run = load_lamella_run(quick_run(name))
+        assert run.summary["status"].startswith("ok"), run.summary["status"]
+        assert len(run.timeseries) > 1 and run.timeseries["step"].is_monotonic_increasing
+        return
     if kind(name).startswith("frame"):  # a static solve: summary and contour
         summary = json.loads((quick_run(name) / "summary.json").read_text())
         assert summary["status"] == "ok" and summary["kind"] == "frame", summary["status"]

@@ -136,6 +136,22 @@ def test_the_lamella_passes_the_pillar(quick_run, tmp_path):
     assert phases == ["approach", "contact", "wrapping"], phases  # events: the last wraps)
 
 
+def test_the_lamella_figure_and_movie_from_fresh_runs(quick_run, tmp_path):
+    """`make figures-quick`'s lamella figure (and a short movie) from the quick runs: the
+    instants it shows include the contact, and every file is written."""
+    from analysis.figures import lamella
+
+    runs = [quick_run("lamella_pillar_n23_quick"), quick_run("lamella_flux_n23_quick")]
+    written = lamella.lamella_figure(runs, tmp_path / "lamella.png")
+    run = lamella.load_lamella_run(runs[0])
+    written += lamella.lamella_movie(run, tmp_path / "movie", max_frames=4, dpi=40)
+    assert [p.suffix for p in written][:3] == [".png", ".pdf", ".gif"]
+    assert all(p.is_file() and p.stat().st_size > 1000 for p in written)
+    shown = lamella._instants(run, 4)
+    t = run.snapshots.set_index("step").loc[shown, "t"]
+    assert t.min() < run.summary["contact_t"] <= t.max()  # before, at and after it
+
+
 @pytest.mark.physics
 def test_the_passage_converges_with_the_mesh(tmp_path):
     """contact_t, detach_t and the pressure peak at 4, 6, 8 rows (make lamella-convergence;
