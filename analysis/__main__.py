@@ -137,6 +137,7 @@ def _parser() -> argparse.ArgumentParser:
                           "pressure (hele_shaw runs; times in h/v0)")
     s.add_argument("--movie", action="store_true",
                    help="also the first run frame by frame: <out>_movie.gif (and .mp4)")
+    s.add_argument("--max-frames", type=int, default=100, help="the movie's (default 100)")
     s.add_argument("--sweep", action="store_true",
                    help="the runs are sweep directories (the pillar's radius against the "
                         "flux): write their table of passages to --out (Markdown) instead")
@@ -229,7 +230,8 @@ def _run(a: argparse.Namespace) -> list[Path]:
             Path(a.out).write_text(text, encoding="utf-8")
             print(text, end="")
             return [Path(a.out)]
-        return lamella.lamella_figure(a.runs, a.out, with_movie=a.movie)
+        return lamella.lamella_figure(a.runs, a.out, with_movie=a.movie,
+                                      max_frames=a.max_frames)
     if a.figure == "martini":
         _print_martini(a.runs, a.windows, a.band)
         return []

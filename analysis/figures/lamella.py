@@ -193,9 +193,10 @@ def _zlim(run: LamellaRun, step: int, span: float) -> tuple[float, float]:
 
 
 def lamella_figure(run_dirs: Sequence[Path | str], out: Path | str, instants: int = 4,
-                   with_movie: bool = False) -> list[Path]:
+                   with_movie: bool = False, max_frames: int = 100) -> list[Path]:
     """Draw the figure of ``run_dirs`` (module docstring); PNG and PDF at ``out`` (and
-    the first run's movie with ``with_movie``). Returns the paths written."""
+    the first run's movie of at most ``max_frames`` with ``with_movie``). Returns the
+    paths written."""
     runs = [load_lamella_run(d) for d in run_dirs]
     if not runs:
         raise ValueError("the lamella figure needs at least one run directory")
@@ -240,7 +241,7 @@ def lamella_figure(run_dirs: Sequence[Path | str], out: Path | str, instants: in
     written = style.save(fig, out)
     if with_movie:
         written += lamella_movie(first, Path(str(style.outputs(out)[0].with_suffix("")) +
-                                             "_movie"))
+                                             "_movie"), max_frames=max_frames)
     return written
 
 

@@ -81,11 +81,12 @@ def orders(values: list[float]) -> list[float]:
             for a, b in zip(values, values[1:])]
 
 
-def study(out: Path) -> list[dict]:
+def study(out: Path, edges: tuple[float, ...] = EDGES,
+          exponents: tuple[Fraction, ...] = EXPONENTS) -> list[dict]:
     rows = []
-    for n in EXPONENTS:
+    for n in exponents:
         for drive in ("pressure", "flux"):
-            runs = [run_case(drive, n, e, out) for e in EDGES]
+            runs = [run_case(drive, n, e, out) for e in edges]
             errs = [errors(drive, s) for s in runs]
             for key in errs[0]:
                 values = [e[key] for e in errs]
@@ -93,18 +94,18 @@ def study(out: Path) -> list[dict]:
                                 "exact_pressure" if key == "pressure" else "exact_area_norm"]
                 rows.append({"drive": drive, "n": str(n), "quantity": key, "exact": exact,
                              **{f"error_e{k}": v for k, v in enumerate(values)},
-                             "orders": orders(values),
+                             "orders": orders(values),  # (none with one edge)
                              "cpu_s": sum(s["cpu_s"] for s in runs)})
     return rows
 
 
-def markdown(rows: list[dict]) -> str:
+def markdown(rows: list[dict], edges: tuple[float, ...] = EDGES) -> str:
     head = ("| drive | n | quantity | exact | " +
-            " | ".join(f"edge {e:.4f}" for e in EDGES) + " | order | CPU s |")
-    lines = [head, "|" + "---|" * (6 + len(EDGES))]
+            " | ".join(f"edge {e:.4f}" for e in edges) + " | order | CPU s |")
+    lines = [head, "|" + "---|" * (6 + len(edges))]
     for r in rows:
         lines.append(f"| {r['drive']} | {r['n']} | {r['quantity']} | {r['exact']:.6f} | " +
-                     " | ".join(f"{r[f'error_e{k}']:+.2e}" for k in range(len(EDGES))) +
+                     " | ".join(f"{r[f'error_e{k}']:+.2e}" for k in range(len(edges))) +
                      " | " + ", ".join(f"{o:.2f}" for o in r["orders"]) +
                      f" | {r['cpu_s']:.1f} |")
     return "\n".join(lines) + "\n"
@@ -171,17 +172,20 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--out", type=Path, default=ROOT / "runs" / "lamella_convergence")
     p.add_argument("--pillar", action="store_true", help="also the passage past the pillar")
+    p.add_argument("--draft", action="store_true",
+                   help="a smoke of it: two edges, n = 2/3, the pillar at 4 rows")
     a = p.parse_args(argv)
+    edges, exponents = (EDGES[:2], (Fraction(2, 3),)) if a.draft else (EDGES, EXPONENTS)
     if a.pillar:
-        text = pillar_markdown(pillar_study(a.out))
+        text = pillar_markdown(pillar_study(a.out, PILLAR_ROWS[:1] if a.draft else PILLAR_ROWS))
         (a.out / "pillar.md").write_text(text)
         print(text, end="")
-    rows = study(a.out)
+    rows = study(a.out, edges, exponents)
     with open(a.out / "convergence.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    text = markdown(rows)
+    text = markdown(rows, edges)
     (a.out / "convergence.md").write_text(text)
     print(text, end="")
     return 0
