@@ -124,12 +124,27 @@ STATIC = System(
     cosines=frozenset({"cos_psi_min", "cos_psi_max"}),
     eigen=frozenset({"lowest_eigenvalue"}))
 
-SYSTEMS = {"collapse": COLLAPSE, "ring_rod": ROD, "frame": FRAME, "static": STATIC}
+LAMELLA = System(  # times in h/v0, lengths in h (the lamella's units)
+    summary=("status", "steps", "t_end", "area_norm", "area_norm_initial", "outcome",
+             "contact_t", "detach_t", "pressure_peak", "pressure_end", "speed_end",
+             "area_norm_end", "sweeps", "kind"),
+    series_file="timeseries.csv",
+    series=("t", "step", "phase", "dt", "pressure", "spb_position", "spb_speed",
+            "cos_psi_min", "cos_psi_max", "area_norm", "wrap_deg", "vertices", "facets",
+            "relax_iterations", "health"),
+    times=frozenset({"t_end", "t", "dt", "contact_t", "detach_t"}),
+    counts=frozenset({"steps", "sweeps", "step", "vertices", "facets", "relax_iterations"}),
+    cosines=frozenset({"cos_psi_min", "cos_psi_max"}),
+    exact=frozenset({"status", "kind", "outcome"}),
+    smooth_phase="approach")
+
+SYSTEMS = {"collapse": COLLAPSE, "ring_rod": ROD, "frame": FRAME, "static": STATIC,
+           "hele_shaw": LAMELLA}
 
 
 def system_of(summary: dict) -> str:
     """The kind of run a ``summary.json`` describes (a key of :data:`SYSTEMS`)."""
-    if summary.get("kind") in ("ring_rod", "frame"):
+    if summary.get("kind") in ("ring_rod", "frame", "hele_shaw"):
         return summary["kind"]
     return "static" if "relax_method" in summary else "collapse"
 
