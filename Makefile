@@ -63,7 +63,8 @@ TABLE1 := hemicatenoid_n12_s5 hemicatenoid_n23_s5 hemicatenoid_n1_s5 hemicatenoi
 .PHONY: help setup venv evolver demo test test-fast physics stress check render run \
         figures figures-quick fig5 fig6 fig7 fig8 table1 movie rod-figure stl gallery gallery-all \
         critical bench-relax bench-cost bench-peer psi-remesh bench-naive accuracy separation bench \
-        rod-convergence sweep fit vtk golden smoke clean clobber need-%
+        rod-convergence sweep fit vtk golden smoke clean clobber need-% lamella-figure \
+        lamella-convergence lamella-sweep
 
 help: ## list the targets
 	@grep -hE '^[a-zA-Z0-9_.-]+:.*## ' $(MAKEFILE_LIST) | \
@@ -142,6 +143,14 @@ ifneq ($(OUT),runs)
 $(foreach f,$(FRAMES),$(OUT)/$(f)/.complete $(OUT)/$(f)_quick/.complete): private SCENE_COPY = $(OUT)/$(notdir $<)
 endif
 
+# A lamella in a Hele-Shaw cell (docs/lamella.md). Its passage past a pillar may stop on a
+# health check (docs/lamella.md, "The pillar"): such a run is one of its results, drawn as
+# far as it went, so its exit 1 is accepted; bad input (2) is not.
+$(call C,lamella_pillar_n23): runs/lamella_pillar_n23$(TWIN).toml $(CODE) | setup
+	@$(call claim,$(@D),run)
+	$(PY) -m orchestrate run $< --out $(@D) --force --quiet || [ $$? -eq 1 ]
+	@touch $@
+
 # -- figures -------------------------------------------------------------------------
 $(FIG)/fig6.png: $(call C,hemicatenoid_n23_s5) $(ANALYSIS)
 	$(PY) -m analysis fig6 --runs $(call R,hemicatenoid_n23_s5) --out $@
@@ -157,6 +166,8 @@ $(FIG)/fig5.png: $(foreach f,$(FRAMES),$(call C,$(f))) $(ANALYSIS)
 	$(PY) -m analysis fig5 --runs $(foreach f,$(FRAMES),$(call R,$(f))) --out $@
 $(FIG)/rod.png: $(foreach r,$(RODS),$(call C,$(r))) $(ANALYSIS)
 	$(PY) -m analysis rod --runs $(foreach r,$(RODS),$(call R,$(r))) --out $@
+$(FIG)/lamella.png: $(call C,lamella_pillar_n23) $(call C,lamella_flux_n23) $(ANALYSIS)
+	$(PY) -m analysis lamella --runs $(call R,lamella_pillar_n23) $(call R,lamella_flux_n23) --out $@ --movie --max-frames $(MOVIE_FRAMES)
 $(FIG)/movie.gif: $(call C,hemicatenoid_n23_s5) $(ANALYSIS)
 	$(PY) -m analysis movie --runs $(call R,hemicatenoid_n23_s5) --out $@ --max-frames $(MOVIE_FRAMES)
 
@@ -172,6 +183,8 @@ $(FIGQ)/fig5.png: $(foreach f,$(FRAMES),$(OUT)/$(f)_quick/.complete) $(ANALYSIS)
 	$(PY) -m analysis fig5 --runs $(foreach f,$(FRAMES),$(OUT)/$(f)_quick) --out $@
 $(FIGQ)/rod.png: $(foreach r,$(RODS),$(OUT)/$(r)_quick/.complete) $(ANALYSIS)
 	$(PY) -m analysis rod --runs $(foreach r,$(RODS),$(OUT)/$(r)_quick) --out $@
+$(FIGQ)/lamella.png: $(OUT)/lamella_pillar_n23_quick/.complete $(OUT)/lamella_flux_n23_quick/.complete $(ANALYSIS)
+	$(PY) -m analysis lamella --runs $(OUT)/lamella_pillar_n23_quick $(OUT)/lamella_flux_n23_quick --out $@ --movie --max-frames $(MOVIE_FRAMES)
 
 fig6: $(FIG)/fig6.png ## Fig 6: the collapse as an image sequence (n = 2/3, 5%)
 fig7: $(FIG)/fig7.png ## Fig 7: cross-sections in the plane z = 0 before the pinch
@@ -179,11 +192,12 @@ fig8: $(FIG)/fig8.png ## Fig 8: area, neck radius, neck speed for n = 1, 2/3, 1/
 table1: $(FIG)/table1.csv ## Table 1: the Martini-glass angle for n = 1/2, 2/3, 1, 4/3
 fig5: $(FIG)/fig5.png ## Fig 5: films on frames made from the SPB at -51, -16, -6 ms, Psi along them
 rod-figure: $(FIG)/rod.png ## an SPB climbing a rod (n = 1/2, 2/3, 1, off-axis) against the exact climb
+lamella-figure: $(FIG)/lamella.png ## a lamella pushed past a pillar, seen through the plate, its pressure against the straight lamella's, and a movie
 stl: $(call C,frame_n23_16ms) ## the -16 ms frame as a printable tube: runs/frame_n23_16ms/frame.stl
 	@echo "$(call R,frame_n23_16ms)/frame.stl (lengths in R; scale by R in mm to print)"
 movie: $(FIG)/movie.gif ## the collapse as an animated GIF and an MP4
 figures: fig5 fig6 fig7 fig8 table1 movie rod-figure $(foreach s,$(PAPER),$(FIG)/$(s)_sheet.png) ## every figure, from the full scenes (~2 min, ~1 min with -j2)
-figures-quick: $(FIGQ)/fig5.png $(FIGQ)/fig6.png $(FIGQ)/fig7.png $(FIGQ)/fig8.png $(FIGQ)/table1.csv $(FIGQ)/rod.png ## every figure from the quick scenes, into runs/figures-quick/ (~1.5 min)
+figures-quick: $(FIGQ)/fig5.png $(FIGQ)/fig6.png $(FIGQ)/fig7.png $(FIGQ)/fig8.png $(FIGQ)/table1.csv $(FIGQ)/rod.png $(FIGQ)/lamella.png ## every figure from the quick scenes, into runs/figures-quick/ (~1.5 min)
 
 # The gallery of docs/reproducing.md: small copies (analysis/figures/thumbnail.py) of the current figures.
 THUMB = $(PY) -m analysis.figures.thumbnail $< $@
@@ -262,6 +276,11 @@ $(OUT)/rod_convergence/convergence.md: $(CODE) runs/rod_n12.toml runs/rod_n23.to
 	@$(call claim,$(@D),output)
 	$(PY) -m orchestrate.studies.rod_convergence --out $(@D) $(if $(SMOKE),--t-max 0.05)
 
+lamella-convergence: $(OUT)/lamella_convergence/convergence.md ## the translating lamella against the exact one at three edges, n = 1/2, 2/3, 1, and the pillar's passage at three meshes (~1 CPU min)
+$(OUT)/lamella_convergence/convergence.md: $(CODE) runs/lamella_n23.toml runs/lamella_flux_n23.toml runs/lamella_pillar_n23.toml | setup
+	@$(call claim,$(@D),output)
+	$(PY) -m orchestrate.studies.lamella_convergence --pillar --out $(@D) $(if $(SMOKE),--draft)
+
 STUDIES := euler_dt heun_dt adaptive relax mesh ab2 max_move
 accuracy: $(OUT)/accuracy/report.md ## what accuracy costs: sweeps of dt, integrator, tolerances, mesh (~8 min on 2 cores, 15 CPU min)
 # A study's case that fails (a health check stops it, named in sweep.csv) is one of its
@@ -286,6 +305,13 @@ $(OUT)/separation/separation.md: $(foreach s,$(SEPARATION),$(OUT)/separation_$(s
 	    --out $(@D) >/dev/null
 	@cat $@
 
+lamella-sweep: $(OUT)/lamella_sweep/table.md ## the pillar's radius against the flux: contact, pressure peak, how the passage ends (draft, ~0.5 CPU min)
+$(OUT)/lamella_sweep/sweep.csv: runs/studies/lamella/pillar_sweep.toml runs/lamella_pillar_n23_quick.toml $(CODE) | setup
+	$(STUDY_SWEEP)
+$(OUT)/lamella_sweep/table.md: $(OUT)/lamella_sweep/sweep.csv $(ANALYSIS)
+	$(PY) -m analysis lamella --sweep --runs $(@D) --out $@ >/dev/null
+	@cat $@
+
 # -- smoke: every target `make help` lists runs, at draft resolution ---------------------
 # `make smoke` runs SMOKED one by one, in this order, with SMOKE=1 (above: quick twins,
 # draft studies, all into runs/smoke/), and prints each one's CPU time; CI runs it after
@@ -293,9 +319,9 @@ $(OUT)/separation/separation.md: $(foreach s,$(SEPARATION),$(OUT)/separation_$(s
 # with its reason below. tests/test_makefile.py checks that SMOKED and NOT_SMOKED together
 # are exactly the targets `make help` lists.
 SMOKED := help venv evolver setup check render run demo fig6 fig7 fig8 table1 fig5 \
-          rod-figure stl movie figures figures-quick gallery fit vtk sweep critical \
-          bench-relax bench-cost bench-peer psi-remesh bench-naive bench rod-convergence \
-          accuracy separation \
+          rod-figure lamella-figure stl movie figures figures-quick gallery fit vtk sweep \
+          critical bench-relax bench-cost bench-peer psi-remesh bench-naive bench rod-convergence \
+          lamella-convergence accuracy separation lamella-sweep \
           gallery-all test-fast physics stress clean
 NOT_SMOKED := test clobber golden smoke
 WHY_NOT_SMOKED_test := the whole suite: CI runs it just before the smoke (and it holds the golden test)

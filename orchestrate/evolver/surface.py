@@ -27,7 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-from orchestrate.evolver.driver import MAX_LINE, Evolver, EvolverError, pack_statements
+from orchestrate.evolver.driver import Evolver, EvolverError, pack_statements
+from orchestrate.evolver.remeshing import MeshMaintenance, one_line as _one_line
 from orchestrate.evolver.export import read_export, read_positions
 from orchestrate.evolver.tracked import Tracked, read_tracked
 from orchestrate.physics import plate_contact
@@ -41,14 +42,7 @@ EXPECTED_WARNINGS: tuple[str, ...] = ()
 INDEFINITE = r"WARNING 1825"  # Hessian not positive definite
 OFF_CONSTRAINT = r"WARNING 1792"  # a vertex did not converge to its constraint: the
 #                                   health checks measure how far off it is
-#: Evolver's own complaints when deleting edges tangles its data structures ("Really
-#: strange configuration around deleted edge", "Internal error: Trying to free invalid
-#: element"): the process's surface is no longer trustworthy.
-BROKEN_BY_DELETE = ("WARNING 1919", "WARNING 1311")
 
-
-class RemeshBroke(EvolverError):
-    """Deleting edges tangled Evolver's surface: restart it from the film before."""
 
 #: Longest line of a moves file (see :meth:`Surface._run`): below the first length at
 #: which Evolver drops a file line's newline (1195 characters).
@@ -66,24 +60,31 @@ RELAX_COMMANDS = {
 }
 
 
-class Surface:
+class Surface(MeshMaintenance):
     """A film loaded in Evolver; ``labels`` are its declared constraints, ``wall`` the
-    wall its SPB lies on (None: no SPB)."""
+    wall its SPB lies on (None: no SPB) or the walls (the first, the plate, is the one
+    whose contacts a check pins); ``body``: the datafile has a drive's gas body."""
 
-    def __init__(self, evolver: Evolver, labels: tuple[str, ...], wall: Wall | None):
-        """Reads ``evolver/film.cmd`` and the wall's procedures (``wall.commands``:
+    def __init__(self, evolver: Evolver, labels: tuple[str, ...],
+                 wall: Wall | tuple[Wall, ...] | None, body: bool = False):
+        """Reads ``evolver/film.cmd`` and each wall's procedures (``wall.commands``:
         ``spb.cmd`` on the plate, ``rod.cmd`` on a rod); on a one-sided wall (the plate)
         every free element goes on its one-sided constraint."""
         self.ev = evolver
         self.labels = labels
-        self.wall = wall if wall is not None and wall.label in labels else None
+        walls = () if wall is None else wall if isinstance(wall, tuple) else (wall,)
+        self.walls = tuple(w for w in walls if w.label in labels)
+        self.wall = self.walls[0] if self.walls else None
         #: the film may touch the wall's face but not cross it: the plate
         self.one_sided = self.wall is not None and self.wall.one_sided
+        self._sided = tuple(w for w in self.walls if w.one_sided)  # a plate, a pillar
+        self._gas_ready = not body  # the first sweep with a body needs init_gas first
         self._scratch = Path(tempfile.mkdtemp(prefix="film-", dir=_scratch_root()))
         self._export = self._scratch / "export.bin"
         self._moves = self._scratch / "moves.cmd"
         self._cleanup = weakref.finalize(self, shutil.rmtree, str(self._scratch), True)
         self._pending: list[str] = []  # deferred move statements, sent with the next batch
+        self._then: list[str] = []  # deferred commands, sent after them (recalculated)
         self._topology: Mesh | None = None  # the last whole export, while still valid
         self._mode = "whole"  # of the pending export: "whole", "positions" or "near"
         self.tracked: Tracked | None = None  # export_near's vertices, for this topology
@@ -96,11 +97,11 @@ class Surface:
         self._last: Mesh | None = None  # the last export, whole or positions only
         self._face: float | None = None  # the plate face's height thick/2 (R)
         self.sweeps = 0  # relaxation sweeps run (Newton steps, or g batches)
-        files = ["film.cmd"] + ([self.wall.commands] if self.wall is not None else [])
+        files = ["film.cmd"] + list(dict.fromkeys(w.commands for w in self.walls))
         for name in files:
             self.ev.run(f'quietload on; read "{command_file(name)}"', what=f"loading evolver/{name}")
-        if self.one_sided:
-            self.ev.run("hold_above_plate", what="the one-sided plate constraint")
+        for w in self._sided:
+            self.ev.run(w.hold, what=f"the one-sided {w.label} constraint")
         self._conj = False
         self._require(DATAFILE_PROCEDURES)
         if self.one_sided:
@@ -134,6 +135,9 @@ class Surface:
         planes y = t/2, x = 0, z = 0 commute with them).
         """
         what = ""
+        if self._then:
+            commands = _one_line("; ".join(self._then), commands)
+            self._then = []
         if self._pending:
             self._moves.write_text("autorecalc off\n"
                                    + pack_statements(self._pending, MOVE_LINE)
@@ -253,6 +257,9 @@ class Surface:
             self._pending.append("conj_grad on" if want_conj else "conj_grad off")
             self._conj = want_conj
         cmd = RELAX_COMMANDS[method].format(g_steps=g_steps)
+        others = [w.release for w in self._sided if w is not self.wall]
+        if others:  # a pillar's: lift its contacts a hair off it
+            cmd = _one_line("; ".join(others), cmd)
         if self.one_sided:  # the datafile's procedures (templates/_procedures.fe.j2)
             # fixing or freeing contacts changes the exported fixed flags; the film rarely
             # touches the plate (one step of the default run), so ask only then
@@ -260,8 +267,11 @@ class Surface:
             if pinning or self._pinned:
                 self._changed_topology()
             if pin or self._pinned or self.may_touch:
-                cmd = _one_line("pin_contacts" if pin else "release_plate", cmd)
+                cmd = _one_line("pin_contacts" if pin else self.wall.release, cmd)
             self._pinned = pinning
+        if not self._gas_ready:  # the body's pressure, which hessian needs (init_gas)
+            cmd = _one_line("quiet on; init_gas; quiet off", cmd)
+            self._gas_ready = True
         if export:
             cmd = _one_line(cmd, self._export_command(near=self.near_next))
         if measure:
@@ -329,56 +339,34 @@ class Surface:
         self._run("release_plate")
 
     def fix_plate(self, fixed: bool = True) -> None:
-        """Hold the SPB (vertices on the plate, or on the rod) fixed while the film relaxes,
-        or free it."""
+        """Hold the SPB (vertices on the plate, or on the rod; on every wall of the film)
+        fixed while the film relaxes, or free it."""
         self._changed_topology()
-        self._run("fix_spb" if fixed else "unfix_spb")
+        names = [w.fix if fixed else w.unfix for w in self.walls] or \
+            ["fix_spb" if fixed else "unfix_spb"]
+        self._run("; ".join(names))
 
     def stretch(self, factor: float) -> None:
         """Scale ``z`` of the film and the rings by ``1 + factor``."""
         self._changed_topology()  # the rings move too
         self._run(f"stretch_film({1.0 + factor:.17g})")
 
-    def remesh_edges(self, edge_min: float, edge_max: float, needle: float,
-                     near_edge_max: float | None = None, near_y: float = -1e30
-                     ) -> tuple[int, int]:
-        """Refine edges longer than ``edge_max`` (and longer than ``near_edge_max`` where
-        they come below ``y = near_y``), then delete those shorter than ``edge_min`` or
-        than ``needle`` times the longest edge of their facets; returns (vertices
-        added, vertices removed)."""
-        near = edge_max if near_edge_max is None else near_edge_max
-        self._changed_topology()
-        # on a plate: contacts pinned by a convergence check are released first (an edge
-        # at a fixed vertex may not be deleted), the new vertices held above the plate
-        plate = self.one_sided
-        try:
-            out = self._run(("release_plate; " if plate else "") +
-                            f"quiet on; remesh_edges({edge_min:.17g}, {edge_max:.17g}, "
-                            f"{needle:.17g}, {near:.17g}, {near_y:.17g})" +
-                            ("; hold_above_plate" if plate else "") + "; quiet off")
-        except EvolverError as exc:
-            if any(w in p for p in exc.problems for w in BROKEN_BY_DELETE):
-                raise RemeshBroke(str(exc).splitlines()[0], command=exc.command,
-                                  tail=exc.tail, datafile=exc.datafile,
-                                  problems=exc.problems) from None
-            raise
-        self._pinned = False
-        m = re.search(r"@EDGES (-?\d+) (-?\d+)", out)
+    def gas(self) -> tuple[float, float]:
+        """``(volume, pressure)`` of the datafile's gas body (``gas_state``): the fixed
+        pressure or the Lagrange multiplier of a prescribed volume, Evolver's units."""
+        out = self._run("gas_state")
+        m = re.search(r"@GAS (\S+) (\S+)", out)
         if not m:
-            raise EvolverError("remesh_edges printed no counts", tail=out,
+            raise EvolverError("gas_state printed nothing (a datafile without the gas "
+                               "body of a drive?)", command="gas_state", tail=out,
                                datafile=self.ev.datafile)
-        return int(m.group(1)), int(m.group(2))
+        return float(m.group(1)), float(m.group(2))
 
-    def smooth(self, average: bool = True) -> tuple[int, int]:
-        """Equiangulate, then (``average``) vertex-average the free vertices once;
-        returns (edges swapped, vertices averaged)."""
-        self._changed_topology()
-        out = self._run(f"quiet on; smooth_film({int(average)}); quiet off")
-        m = re.search(r"@SMOOTH (-?\d+) (-?\d+)", out)
-        if not m:
-            raise EvolverError("smooth_film printed no counts", tail=out,
-                               datafile=self.ev.datafile)
-        return int(m.group(1)), int(m.group(2))
+    def set_gas_volume(self, volume: float) -> None:
+        """Prescribe the gas body's volume (a flux drive), with the next batch after its
+        moves, and ``recalc``: without it a sweep on the same line started from stale body
+        data (a lamella under a flux then crept ahead of its gas, 7e-4 V in 4 h/v0)."""
+        self._then.append(f"set_gas_volume({volume!r}); recalc")
 
     def save(self) -> None:
         """Keep every vertex's position in Evolver (``save_film``), with the next batch."""
@@ -393,16 +381,6 @@ class Surface:
     def dump(self, path: Path) -> None:
         """Write an Evolver dump of the current surface to ``path``."""
         self._run(f'dump "{Path(path).resolve()}"')
-
-
-def _one_line(first: str, then: str) -> str:
-    """``first`` and ``then`` as one input line where they fit (Evolver answers every
-    line with a prompt, which the driver must read), else as two."""
-    if not then:
-        return first
-    if "\n" in first or "\n" in then or len(first) + len(then) + 2 >= MAX_LINE:
-        return f"{first}\n{then}"
-    return f"{first}; {then}"
 
 
 def _scratch_root() -> str | None:

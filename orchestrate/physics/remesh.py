@@ -8,7 +8,11 @@ vertices next to it. Two remedies, both here:
 * :func:`carry_along`: every free vertex within ``carry_length`` of the SPB moves
   with the nearest SPB vertex by the fraction ``1 - distance/carry_length`` of its
   displacement (components normal to a mirror plane it lies on removed, never
-  across a mirror). The relaxation then only corrects the normal part.
+  across a mirror). The relaxation then only corrects the normal part. A film that
+  translates as a whole (a lamella pushed along a channel) is carried rigidly instead
+  (``rigid``: the whole displacement, whatever the distance within ``carry_length``):
+  a decaying carry lets the relaxation, which moves vertices along the normal only,
+  slide them towards the plate step after step.
 * periodic maintenance (``evolver/film.cmd``): refine edges longer than
   ``edge_max``, delete edges shorter than ``edge_min`` (the SPB is unfixed for that,
   so its own short edges merge too), equiangulate, vertex-average.
@@ -21,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from orchestrate.physics.mesh import MIRROR_NORMALS, Mesh, clamp_to_mirrors
+from orchestrate.physics.mesh import MIRRORS, Mesh, MirrorPlane, clamp_to_mirrors
 
 
 @dataclass
@@ -43,11 +47,15 @@ class Carry:
 
 
 def carry_along(mesh: Mesh, spb_index: np.ndarray, spb_displacement: np.ndarray,
-                length: float, candidates: np.ndarray | None = None) -> Carry:
+                length: float, rigid: bool = False,
+                mirrors: dict[str, MirrorPlane] | None = None,
+                candidates: np.ndarray | None = None) -> Carry:
     """Displacements of the free vertices near the SPB (see the module docstring).
 
     ``spb_index``: mesh indices of all SPB vertices (moving or not);
-    ``spb_displacement``: their displacements, (k, 3); ``candidates``: the free
+    ``spb_displacement``: their displacements, (k, 3); ``rigid``: the whole displacement
+    within ``length`` instead of a fraction decaying with the distance; ``mirrors``: the
+    film's mirror planes (default those through the origin); ``candidates``: the free
     vertices that may be within ``length`` of the SPB, ascending (default: every free
     vertex; :class:`orchestrate.run.neighbourhood.Neighbourhood` knows fewer).
     """
@@ -68,14 +76,18 @@ def carry_along(mesh: Mesh, spb_index: np.ndarray, spb_displacement: np.ndarray,
     dist, nearest = tree.query(mesh.points[free], distance_upper_bound=length)
     near = np.isfinite(dist)
     index = free[near]
-    weight = 1.0 - dist[near] / length
-    disp = weight[:, None] * spb_displacement[nearest[near]]
-    for name, normal in MIRROR_NORMALS.items():  # a vertex on a mirror slides on it
+    if rigid:
+        disp = spb_displacement[nearest[near]].copy()
+    else:
+        weight = 1.0 - dist[near] / length
+        disp = weight[:, None] * spb_displacement[nearest[near]]
+    planes = MIRRORS if mirrors is None else mirrors
+    for name, plane in planes.items():  # a vertex on a mirror slides on it
         if name in mesh.labels:
-            m = np.array(normal)
+            m = np.array(plane.normal)
             on_it = mesh.on_constraint(name)[index]
             disp[on_it] -= np.outer(disp[on_it] @ m, m)
-    clamp_to_mirrors(mesh, index, disp)  # never across one: at most half its distance
+    clamp_to_mirrors(mesh, index, disp, planes)  # never across one: at most half its distance
     keep = np.linalg.norm(disp, axis=1) > 0
     return Carry(index[keep], disp[keep])
 
@@ -128,8 +140,9 @@ def needs_remesh(mesh: Mesh, edge_min: float, edge_max: float, needle: float,
     return bool((sides[low] > near_edge_max * lo).any())
 
 
-def place_new_spb_vertices(mesh: Mesh, chains: list, old_ids: set[int]) -> tuple[np.ndarray,
-                                                                               np.ndarray]:
+def place_new_spb_vertices(mesh: Mesh, chains: list, old_ids: set[int],
+                           mirrors: dict[str, MirrorPlane] | None = None
+                           ) -> tuple[np.ndarray, np.ndarray]:
     """Where SPB vertices added by refinement belong on the smooth SPB curve.
 
     Refining an SPB edge puts the new vertex at the chord's midpoint, a distance
@@ -140,8 +153,10 @@ def place_new_spb_vertices(mesh: Mesh, chains: list, old_ids: set[int]) -> tuple
     the fourth; next to an end on a ring the quadratic through three old vertices is
     used (``O(h^3)``). (Next to the neck's mirror end the quadratic put the new vertex
     3e-4 R off the curve at edge 0.015 R, and ``cos Psi`` there 0.02 off its
-    neighbours'.) Returns (mesh indices, positions) of the vertices to move.
+    neighbours'.) ``mirrors``: the film's mirror planes (default those through the
+    origin). Returns (mesh indices, positions) of the vertices to move.
     """
+    planes = MIRRORS if mirrors is None else mirrors
     moves_i, moves_p = [], []
     for ch in chains:
         v = ch.vertices
@@ -154,9 +169,9 @@ def place_new_spb_vertices(mesh: Mesh, chains: list, old_ids: set[int]) -> tuple
             p0 = _neighbour(p, k - 2, new)
             p3 = _neighbour(p, k + 2, new)
             if p0 is None and k == 1 and ch.mirror_start:
-                p0 = _mirrored(p[2] if not new[2] else None, ch.mirror_start)
+                p0 = _mirrored(p[2] if not new[2] else None, planes[ch.mirror_start])
             if p3 is None and k == len(v) - 2 and ch.mirror_end:
-                p3 = _mirrored(p[-3] if not new[-3] else None, ch.mirror_end)
+                p3 = _mirrored(p[-3] if not new[-3] else None, planes[ch.mirror_end])
             nodes = [q for q in (p0, p1, p2, p3) if q is not None]
             if len(nodes) < 3:
                 continue
@@ -179,12 +194,11 @@ def _midway(nodes: np.ndarray, j: int) -> np.ndarray:
     return out
 
 
-def _mirrored(q: np.ndarray | None, mirror: str) -> np.ndarray | None:
-    """``q`` reflected in the mirror plane ``mirror`` (through the origin)."""
+def _mirrored(q: np.ndarray | None, plane: MirrorPlane) -> np.ndarray | None:
+    """``q`` reflected in the mirror ``plane``."""
     if q is None:
         return None
-    m = np.array(MIRROR_NORMALS[mirror], float)
-    return q - 2.0 * (q @ m) * m
+    return q - 2.0 * float(plane.side(q[None])[0]) * np.array(plane.normal, float)
 
 
 def _neighbour(p: np.ndarray, k: int, new: np.ndarray) -> np.ndarray | None:

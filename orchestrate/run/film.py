@@ -12,9 +12,9 @@ steps that need the whole film a sweep reads back only the SPB's neighbourhood
 neighbourhood alone. What the film
 asks of the wall it lies on is :class:`orchestrate.physics.wall.Wall`'s, and of the
 system it belongs to (which SPB vertices move) the system's ``moving``; the counters it
-carries between steps are the run state's (``LoopState.steps_since_check``). Lengths in
-``R``, speeds in ``v0``, times in ``R/v0``; areas in ``R^2`` for the stored part of the
-film.
+carries between steps are the run state's (``LoopState.steps_since_check``); its walls'
+chains :mod:`.topology`'s, its drive's gas :mod:`.gas`'s. Lengths in ``R`` (the scene's
+length unit), speeds in ``v0``, times in ``R/v0``; areas in ``R^2`` for the stored part.
 """
 
 from __future__ import annotations
@@ -22,62 +22,28 @@ from __future__ import annotations
 import logging
 import math
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
 from orchestrate.physics import plate_contact
-from orchestrate.physics.contact import ContactAngles, contact_angles, spb_fans
+from orchestrate.physics.contact import ContactAngles, angles_from_force, area_gradient
 from orchestrate.physics.health import Health, check
 from orchestrate.physics.measure import area_scale
 from orchestrate.physics.mesh import Mesh, clamp_to_mirrors
+from orchestrate.physics.pressure_contact import volume_gradient
 from orchestrate.physics.remesh import RemeshCounts, carry_along, local_edge_length
-from orchestrate.physics.wall import Wall
+from orchestrate.physics.spb import SpbChain
+from orchestrate.physics.stiffness import spb_stiffness
+from orchestrate.run.gas import GasBody
 from orchestrate.run.neighbourhood import Neighbourhood
 from orchestrate.run.state import LoopState
+from orchestrate.run.topology import Topology
 from orchestrate.scene import Scene
-from orchestrate.physics.spb import SpbChain, spb_chains
 from orchestrate.evolver.session import Session
 from orchestrate.evolver.surface import Surface
 
 log = logging.getLogger(__name__)
-
-
-@dataclass
-class Topology:
-    """What a step needs of the film that depends on its topology alone, kept from one
-    whole export to the next (a positions-only export shares the ``faces`` array)."""
-
-    faces: np.ndarray  # the key: the faces array of the whole export
-    chains: list[SpbChain]
-    fans: np.ndarray  # facets touching an SPB vertex (contact angles)
-    movable: np.ndarray  # mesh indices of the SPB vertices that move
-    where: np.ndarray  # (chain, position in chain) of each
-    flat: np.ndarray  # position of each in the chains laid end to end
-    spb: np.ndarray  # mesh indices of every SPB vertex, chain after chain
-    masks: list[np.ndarray]  # per chain: its movable vertices
-    step_edges: np.ndarray  # the edges at a movable vertex (the step limit)
-
-    @classmethod
-    def of(cls, mesh: Mesh, label: str,
-           moving: Callable[[SpbChain], np.ndarray]) -> "Topology":
-        """``label``: the wall's constraint name; ``moving(chain)``: mask over the
-        chain's vertices that the friction law moves."""
-        chains = spb_chains(mesh, label)
-        masks = [moving(ch) for ch in chains]
-        idx = [ch.vertices[m] for ch, m in zip(chains, masks)]
-        where = np.array([(c, i) for c, m in enumerate(masks) for i in np.flatnonzero(m)],
-                         int).reshape(-1, 2)
-        starts = np.cumsum([0] + [len(ch.vertices) for ch in chains])
-        movable = np.concatenate(idx) if idx else np.zeros(0, int)
-        at = np.zeros(len(mesh.points), bool)
-        at[movable] = True
-        return cls(mesh.faces, chains, spb_fans(mesh, chains),
-                   np.concatenate(idx) if idx else np.zeros(0, int),
-                   where, starts[where[:, 0]] + where[:, 1],
-                   np.concatenate([ch.vertices for ch in chains]) if chains
-                   else np.zeros(0, int), masks, mesh.edges[at[mesh.edges].any(axis=1)])
 
 
 @dataclass
@@ -90,11 +56,13 @@ class RelaxStats:
 @dataclass(frozen=True)
 class Snapshot:
     """A film a step started from: its positions are kept in Evolver (``save_film``),
-    its mesh as Python read it. Valid while the topology is unchanged."""
+    its mesh as Python read it, its gas's ``(volume, p_E)``. Valid while the topology is
+    unchanged."""
 
     mesh: Mesh  # current in the neighbourhood at least (``whole``: everywhere)
     area_norm: float
     whole: bool = True
+    gas: tuple[float, float] = (0.0, 0.0)
 
 
 def all_movable(chain: SpbChain, mesh: Mesh) -> np.ndarray:
@@ -109,17 +77,29 @@ class Film:
     """
 
     def __init__(self, scene: Scene, session: Session, state: LoopState | None = None,
-                 moving: Callable[[SpbChain, Mesh], np.ndarray] = all_movable):
+                 moving: Callable[[SpbChain, Mesh], np.ndarray] = all_movable,
+                 scale: float | None = None, gas: GasBody | None = None,
+                 junction: str = "force"):
         """``state``: the run's state (its relaxation cadence, a fresh one for a static
         solve); ``moving(chain, mesh)``: the mask of the chain's vertices that the
-        friction law moves (the system's)."""
+        friction law moves (the system's); ``scale``: the system's stored-area to
+        ``area_norm`` factor (default the ring films'); ``gas``: the gas body of a
+        declared drive (the system's), None without one; ``junction``: the law of a
+        vertex on two walls (:data:`orchestrate.physics.spb.JUNCTION_LAWS`)."""
         self.scene = scene
         self.session = session
         self.state = state if state is not None else LoopState()
         self.moving = moving
         #: stored film's area (R^2) -> whole film's area over pi R^2 (2 pi R^2 without plate)
-        self.scale = area_scale(scene.symmetry.mirrors, scene.wall is not None)
-        self.wall = scene.wall
+        self.scale = area_scale(scene.symmetry.mirrors, scene.wall is not None) \
+            if scale is None else scale
+        self.walls = scene.walls
+        self.wall = self.walls[0] if self.walls else None  # the first (the plate)
+        self.mirrors = scene.mirror_planes
+        self.gas_body = gas
+        self.junction = junction
+        self.gas: tuple[float, float] = (0.0, 0.0)  # (volume, p_E) of the relaxed film
+        self.clock = 0.0  # the time (R/v0) at the start of the move: the step's
         self.law = scene.friction.law if scene.friction else None
         self.near: Mesh  # current in the neighbourhood (everywhere when self.whole)
         self.whole = True
@@ -159,17 +139,20 @@ class Film:
         return self.near
 
     # -- reading the film -----------------------------------------------------------
-    def refresh(self, mesh: Mesh | None = None) -> None:
+    def refresh(self, mesh: Mesh | None = None, gas: tuple[float, float] | None = None) -> None:
         """Export the mesh (or take ``mesh``, just exported: the whole film, or its
-        neighbourhood alone) and recompute SPB chains and contact angles."""
+        neighbourhood alone) and recompute SPB chains and contact angles; with a gas
+        body, read its volume and pressure (or take ``gas``, the film's own)."""
         s = self.surface
         self.near = mesh if mesh is not None else s.export()
         self.whole = s.whole if mesh is not None else True
         self._area = s.area * self.scale
+        if self.gas_body is not None:
+            self.gas = gas if gas is not None else s.gas()
         if self.topology is None or self.topology.faces is not self.near.faces:
-            label = self.wall.label if self.wall is not None else "plate"
-            self.topology = Topology.of(self.near, label,
-                                        lambda chain: self.moving(chain, self.near))
+            self.topology = Topology.of(self.near, self.walls,
+                                        lambda chain: self.moving(chain, self.near),
+                                        self.mirrors)
         rows = self.near.points if self.whole else self.near.points[s.tracked.index]
         if not np.isfinite(rows).all():
             raise ValueError("the film has non-finite vertex coordinates")
@@ -177,14 +160,33 @@ class Film:
             self._track()
         self._measure()
 
+    @property
+    def reads_near(self) -> bool:
+        """Whether a sweep may read back the SPB's neighbourhood alone: a film on one
+        wall without a gas body (a film on several walls, or pressing a gas, is read
+        whole after every sweep: its neighbourhood is not chosen per wall)."""
+        return len(self.walls) == 1 and self.gas_body is None
+
     def _measure(self) -> None:
         """Contact angles of the film Python holds, and whether it may touch the plate."""
         self.chains = self.topology.chains
-        self.contacts = contact_angles(self.near, self.chains, self.wall, self.topology.fans)
+        self.contacts = self._contact_angles()
         if self.surface.one_sided:
-            face = self.wall.offset
             near = self.neighbourhood.off_plate  # release_plate lifts those below 1e-10
-            self.surface.may_touch = bool((self.near.points[near, 1] - face < 1e-8).any())
+            self.surface.may_touch = bool((self.wall.gap(self.near.points[near]) < 1e-8).any())
+
+    def _contact_angles(self) -> list[ContactAngles]:
+        """``cos Psi`` along every chain, on its own wall, from the force the film exerts
+        on its vertices: ``-grad A``, or ``-grad (A - p V)`` with a gas body."""
+        top, points = self.topology, self.near.points
+        if not self.chains:
+            return []
+        force = -area_gradient(points, top.fans)  # the ring films' contact.contact_angles
+        if self.gas_body is not None:
+            force = force + self.gas[1] * self.gas_body.sign * volume_gradient(points, top.fans)
+        return [ca for k, members in top.groups for ca in angles_from_force(
+            self.near, [self.chains[c] for c in members], force,
+            self.walls[k] if self.walls else None, self.mirrors)]
 
     def _track(self) -> None:
         """Choose the SPB's neighbourhood on the whole film just read, unless the one
@@ -194,7 +196,8 @@ class Film:
         if old is not None and s.tracked is old.tracked and old.valid(mesh, margin=reach):
             return
         top = self.topology
-        self.neighbourhood = Neighbourhood.of(mesh, self.wall, top.spb, top.fans,
+        wall = self.wall if self.reads_near else None  # None: every vertex
+        self.neighbourhood = Neighbourhood.of(mesh, wall, top.spb, top.fans,
                                               top.step_edges, reach, reach)
         s.track(self.neighbourhood.tracked)
 
@@ -219,6 +222,10 @@ class Film:
             if len(idx) else np.zeros((0, 3))
         speed = np.array([self.law.speed(c) for c in cos])
         vel = speed[:, None] * normal if len(idx) else np.zeros((0, 3))
+        if self.topology.junctions:  # a vertex on two walls: along their shared curve
+            vel, _ = self.topology.junction_velocities(
+                self.walls, self.near.points, vel, np.concatenate(
+                    [ca.force for ca in self.contacts])[flat], self.law.speed, self.junction)
         return self.near.points[idx].copy(), vel, local_edge_length(
             self.near, idx, self.topology.step_edges)
 
@@ -230,10 +237,8 @@ class Film:
     def dissipation_rate(self) -> float:
         """``sum_i v_i cos(Psi_i) l_i`` over the moving SPB vertices (``R^2`` per ``R/v0``,
         per unit tension): the rate at which the friction law dissipates area now."""
-        total = 0.0
-        for ca, mask in zip(self.contacts, self.topology.masks):
-            total += float(np.sum(self.law.dissipation(ca.cos_psi[mask]) * ca.length[mask]))
-        return total
+        vel = self.spb_state()[1] if self.topology.junctions else None
+        return self.topology.dissipation_rate(self.contacts, self.law, vel)
 
     def health(self, full: bool = True) -> Health:
         """The geometric health checks of the current film (scene ``[health]``): with
@@ -242,7 +247,7 @@ class Film:
         mesh = self.mesh if full else self.near
         only = None if self.whole else self.surface.tracked.index
         h = check(mesh, self.chains, self.cos_psi_all(), self.scene.health,
-                  self.wall, full=full, only=only)
+                  self.walls, full=full, mirrors=self.mirrors, only=only)
         touch = self.plate_contacts()
         h.plate_contacts = touch.count
         if len(touch.away):
@@ -251,60 +256,40 @@ class Film:
         return h
 
     def stiffness(self) -> float:
-        """Decay rate of the fastest SPB wiggle the mesh can hold (1 / (R/v0)).
-
-        A wiggle of wavenumber k moves the contact angle by ``d cos Psi = -k dX``
-        (the film near the SPB is a harmonic graph over the plate), so it decays at
-        ``lambda = v'(c) k``; the mesh holds ``k <= pi / l`` with ``l`` the SPB spacing.
-        Explicit steps are stable while ``dt * lambda < 2``. At a mirror end ``l`` is the
-        whole dual length, twice the stored half: the chain goes on in its mirror image.
-        Against the eigenvalues of the SPB speeds' Jacobian measured by finite
-        differences (each column a displaced vertex and a relaxed film;
-        ``tests/evolver/test_stiffness.py``) this overestimates by 1.2 on the draft mesh
-        at the start and by 1.4-1.5 on the standard mesh at steps 200 and 600 of the
-        default scene; with the stored half at the mirror end, the neck's end vertex
-        doubled it (2.6-2.7).
-        """
-        rates = [self.law.slope(ca.cos_psi[m]) * np.pi / (ca.length[m] * whole[m])
-                 for ca, mask in zip(self.contacts, self.topology.masks)
-                 for whole in [self._mirror_ends(ca.chain)]
-                 for m in [mask & (ca.length > 0)]]
-        rates = np.concatenate(rates) if rates else np.zeros(0)
-        return float(rates.max()) if rates.size else 0.0
-
-    @staticmethod
-    def _mirror_ends(chain: SpbChain) -> np.ndarray:
-        """Per chain vertex: 2 at an end on a mirror (its stored dual length is half
-        the whole one), else 1."""
-        whole = np.ones(len(chain.vertices))
-        if chain.mirror_start:
-            whole[0] = 2.0
-        if chain.mirror_end:
-            whole[-1] = 2.0
-        return whole
+        """Decay rate of the fastest SPB wiggle the mesh can hold (1 / (R/v0)):
+        :func:`orchestrate.physics.stiffness.spb_stiffness`."""
+        return spb_stiffness(self.contacts, self.topology.masks, self.law)
 
     # -- moving it ------------------------------------------------------------------
-    def move_spb(self, targets: np.ndarray) -> None:
-        """Move the moving SPB vertices to ``targets`` (within their wall), carry the
-        nearby free vertices along, relax, refresh."""
+    def move_spb(self, targets: np.ndarray, elapsed: float | None = None) -> None:
+        """Move the moving SPB vertices to ``targets`` (within their walls), carry the
+        nearby free vertices along, relax, refresh. ``elapsed``: the time from the step's
+        start (``clock``) of the film moved to, which a flux's volume follows (None:
+        the volume stays)."""
         idx, _ = self.movable()
         m = self.near
         disp = targets - m.points[idx]
-        disp = self.wall.move(m.points[idx], disp)  # within the wall
-        self.clamped = clamp_to_mirrors(m, idx, disp)
+        disp = self.wall.move(m.points[idx], disp) if len(self.walls) < 2 else \
+            self.topology.within_walls(self.walls, m.points, disp)
+        self.clamped = clamp_to_mirrors(m, idx, disp, self.mirrors)
         all_spb = self.topology.spb
         all_disp = np.zeros((len(all_spb), 3))
         all_disp[self.topology.flat] = disp
-        carry = carry_along(m, all_spb, all_disp, self.scene.mesh.carry_length,
+        mesh_spec = self.scene.mesh
+        carry = carry_along(m, all_spb, all_disp, mesh_spec.carry_length,
+                            mesh_spec.carry == "rigid", self.mirrors,
                             candidates=self.neighbourhood.free)
         self.carried = len(carry.index)
-        self.surface.set_positions(m.ids[idx], m.points[idx] + disp, axes=self.wall.axes,
-                                   defer=True)
+        axes = self.wall.axes if len(self.walls) < 2 else "xyz"
+        self.surface.set_positions(m.ids[idx], m.points[idx] + disp, axes=axes, defer=True)
         if len(carry.index):
             # the carried displacements are multiples of the SPB's, within the wall's axes
             self.surface.set_positions(m.ids[carry.index],
                                        m.points[carry.index] + carry.displacement,
-                                       axes=self.wall.axes, defer=True)
+                                       axes=axes, defer=True)
+        gas = self.gas_body
+        if gas is not None and gas.flux and elapsed is not None:
+            self.surface.set_gas_volume(gas.volume_at(self.clock + elapsed))
         sweeps, check = self.relax_plan
         # sends the moves, the sweep and the export as one batch
         self.relax(force_check=check, min_sweeps=sweeps)
@@ -313,16 +298,20 @@ class Film:
         """Keep the film as it is now (in Evolver; sent with the next batch) to come
         back to with :meth:`restore`."""
         self.surface.save()
-        return Snapshot(self.near, self.area_norm(), self.whole)
+        return Snapshot(self.near, self.area_norm(), self.whole, self.gas)
 
     def restore(self, snapshot: Snapshot) -> None:
         """Put every vertex back where it was at ``snapshot`` (same topology: within a
-        step); Python's view of the film is then the snapshot's."""
+        step); Python's view of the film is then the snapshot's (a flux's volume too)."""
         mesh = snapshot.mesh
         if len(mesh.points) != len(self.near.points) or (mesh.ids != self.near.ids).any():
             raise RuntimeError("cannot undo the step: the mesh changed topology")
+        if self.gas_body is not None and self.gas_body.flux:
+            self.surface.set_gas_volume(snapshot.gas[0])
         self.surface.restore(mesh)
         self.near, self.whole, self._area = mesh, snapshot.whole, snapshot.area_norm
+        if self.gas_body is not None:
+            self.gas = snapshot.gas
         self._measure()
 
     def relax(self, force_check: bool = False, min_sweeps: int = 1,
@@ -340,7 +329,8 @@ class Film:
         # every step (the attributes it needs make every snapshot dearer), else from
         # whole exports; the neighbourhood alone unless the step needs the whole film
         measure = check and r.check_every <= 1
-        self.surface.near_next = not self.whole_next and (measure or not check)
+        self.surface.near_next = self.reads_near and not self.whole_next \
+            and (measure or not check)
         sweeps = indefinite = 0
         for _ in range(min_sweeps - 1):
             indefinite += self.surface.relax_sweep(first or r.method, r.g_steps)

@@ -64,10 +64,7 @@ def remesh(film: "Film", near_spb: bool = True, stages: int = 1, scale: float = 
             s.fix_plate(not spb_free)
             if refined:
                 film.refresh()
-                idx, where = place_new_spb_vertices(film.mesh, film.chains, old_spb)
-                if len(idx):
-                    s.set_positions(film.mesh.ids[idx], film.wall.project(where),
-                                    axes=film.wall.axes)
+                _place_new_spb_vertices(film, old_spb)
     swapped = averaged = 0
     if refined or deleted or facet_angles(film.mesh).min() < m.smooth_angle_deg:
         swapped, averaged = s.smooth(average=True)
@@ -76,3 +73,13 @@ def remesh(film: "Film", near_spb: bool = True, stages: int = 1, scale: float = 
         film.relax(counts_as_step=False)
         film.relax_stats.iterations += sweeps
     return RemeshCounts(refined, deleted, swapped, averaged)
+
+
+def _place_new_spb_vertices(film: "Film", old_spb: set[int]) -> None:
+    """SPB vertices added by refinement onto the smooth SPB, each chain on its wall."""
+    for k, members in film.topology.groups:
+        wall = film.walls[k]
+        idx, where = place_new_spb_vertices(film.mesh, [film.chains[c] for c in members],
+                                            old_spb, film.mirrors)
+        if len(idx):
+            film.surface.set_positions(film.mesh.ids[idx], wall.project(where), axes=wall.axes)

@@ -18,6 +18,7 @@ from pathlib import Path
 
 from orchestrate.physics.catenoid import catenoid
 from orchestrate.physics.mesh import catenoid_mesh_size
+from orchestrate.scene.kinds import KINDS
 from orchestrate.scene.sections import Scene, SceneError
 
 #: Longest name, in bytes of UTF-8: a case directory ``<sweep>-<case>`` must stay a
@@ -67,9 +68,13 @@ def stored_area(scene: Scene) -> float:
 
 def estimate_vertices(scene: Scene) -> tuple[int, int]:
     """(vertices of the initial mesh, vertices mesh maintenance will keep) of the stored
-    film. A mesh with edges up to ``h`` holds about ``4 A / h^2`` vertices on an area
+    film: the kind's own estimate (:class:`orchestrate.scene.kinds.Kind`), else the ring
+    films'. A mesh with edges up to ``h`` holds about ``4 A / h^2`` vertices on an area
     ``A``; near the SPB (a band ``mesh.spb_band`` high along an SPB about as long as
     the ring's half-separation plus the neck) edges go down to ``mesh.spb_edge_max``."""
+    own = KINDS[scene.geometry.kind].vertices
+    if own is not None:
+        return own(scene)
     g, m = scene.geometry, scene.mesh
     shape = catenoid(g.half_separation, g.branch)
     initial = catenoid_mesh_size(shape, scene.domain, m.edge, m.z_grading)
@@ -107,19 +112,21 @@ def report(scene: Scene) -> str:
     lines = ["", "# --- what a run of this scene uses ---"]
     if scene.friction is not None:
         f, unit = scene.friction, scene.time_unit
+        key, length = scene.length_key, scene.length_symbol
         if f.gamma:
             how = (f"prefactor = {f.prefactor:g}: v0 = (gamma/eta)(2/A)^(1/n) with n = "
                    f"{f.exponent}" if not (f.terms or f.table) else
                    "and the law: v0 = (gamma/eta) Ca_max, the speed where f = 2 gamma")
             lines += [f"# v0 = {scene.v0:.6g} m/s, from gamma = {f.gamma:g} N/m, eta = "
                       f"{f.eta:g} Pa s, {how}",
-                      "# geometry.ring_radius is therefore in metres (v0 is in m/s); "
-                      f"R = {scene.geometry.ring_radius:g} m",
-                      f"# time unit R/v0 = {unit:.6g} s: every time in the outputs is in it"]
+                      f"# {key} is therefore in metres (v0 is in m/s); "
+                      f"{length} = {scene.length_unit:g} m",
+                      f"# time unit {length}/v0 = {unit:.6g} s: every time in the outputs is "
+                      "in it"]
         else:
-            lines += [f"# v0 = {scene.v0:g} (ring_radius units per time unit); "
-                      f"R = {scene.geometry.ring_radius:g} in your length unit",
-                      f"# time unit R/v0 = {unit:.6g}: every time in the outputs is in it"]
+            lines += [f"# v0 = {scene.v0:g} ({key.split('.')[1]} units per time unit); "
+                      f"{length} = {scene.length_unit:g} in your length unit",
+                      f"# time unit {length}/v0 = {unit:.6g}: every time in the outputs is in it"]
     else:
         lines.append("# no [friction]: a static solve (relax, report area, neck, stability)")
     if scene.plate is not None:

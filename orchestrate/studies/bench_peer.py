@@ -26,7 +26,6 @@ with the batches and moves a step sends. Lengths in ``R``, times in CPU seconds.
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import re
 import shutil

@@ -19,7 +19,6 @@ A remesh should move the angle by less than the mesh's own error. Lengths in ``R
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import math
 import tempfile

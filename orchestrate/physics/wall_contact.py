@@ -1,0 +1,86 @@
+"""The film touching a wall: an SPB is born there (docs/lamella.md, "The pillar").
+
+A film pressed against a wall with no SPB on it has no rest (a film on a one-sided
+constraint is held on the face, and its area creeps: measured 1.5e-6 per sweep on the
+lamella pressed on a pillar). Contact is therefore an event that cuts the film: the
+facets of the touching vertices (their fans: the film that lies on the wall) are cut off, and the
+film's new border there, put on the wall, is the new SPB. Born as the smallest patch the mesh holds, the SPB anticipates the
+true contact patch by the time the film takes to press one edge's worth onto the wall
+(its gap there is ``~ edge^2 / (2 radius)``): a kick of second order in the edge.
+
+Where an SPB on one wall meets the SPB on another across a mirror's border (the plate
+SPB's end on ``x = 0`` and the pillar SPB's end on its generator, closing in on the
+corner where the pillar stands on the plate), :func:`junction` contracts the border
+between them into one vertex on both walls: the junction, which then moves along the
+walls' shared curve (:func:`orchestrate.physics.spb.junction_velocity`).
+
+Pure geometry on :class:`orchestrate.physics.mesh.Mesh`; lengths in the scene's unit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from orchestrate.physics.mesh import Mesh, border_edges
+from orchestrate.physics.pinch import PinchError, _border_loop, check_disc, cut_border_arc
+from orchestrate.physics.wall import Wall
+
+
+class WallContactError(PinchError):
+    """A contact the cut does not handle (the film touching the wall away from its
+    border, in several places)."""
+
+
+def touching(mesh: Mesh, wall: Wall, tol: float) -> np.ndarray:
+    """Mesh indices of the vertices not on ``wall`` within ``tol`` of its face."""
+    off = ~mesh.on_constraint(wall.label) & (mesh.ring == 0)
+    return np.flatnonzero(off & (wall.gap(mesh.points) < tol))
+
+
+def spb_birth(mesh: Mesh, wall: Wall, touch: np.ndarray) -> Mesh:
+    """The film that touched ``wall`` at the vertices ``touch`` (at its border, or next
+    to it: beside an SPB on the wall already), with an SPB there (module docstring):
+    every facet of a touching vertex cut off, the film's new border there projected onto
+    the wall and on its constraint (its end vertices keep their constraints: a mirror, or
+    the plate, where the vertex becomes a junction). Raises :class:`WallContactError`
+    when the cut would not leave a disc (the film touching the wall away from its
+    border, or in two places)."""
+    if wall.label not in mesh.labels:
+        raise WallContactError(f"the film declares no constraint {wall.label!r}")
+    succ = _border_loop(mesh)
+    doomed = np.isin(mesh.faces, touch).any(axis=1)
+    if not any(int(v) in succ for v in np.unique(mesh.faces[doomed])):
+        raise WallContactError(f"the film touches the {wall.label} away from its border "
+                               f"(vertex id {int(mesh.ids[touch[0]])})")
+    if doomed.all():
+        raise WallContactError("the contact would remove the whole film")
+    faces = mesh.faces[~doomed]
+    used = np.zeros(len(mesh.points), bool)
+    used[faces.ravel()] = True
+    new_index = np.cumsum(used) - 1
+    old = {tuple(sorted(e)) for e in border_edges(mesh.faces).tolist()}
+    path = sorted({v for e in border_edges(faces).tolist() if tuple(sorted(e)) not in old
+                   for v in e})
+    on = mesh.on[used].copy()
+    points = mesh.points[used].copy()
+    new_path = new_index[path]
+    on[new_path, mesh.labels.index(wall.label)] = True
+    points[new_path] = wall.project(points[new_path])
+    out = Mesh(points=points, faces=new_index[faces], labels=mesh.labels, on=on,
+               ring=mesh.ring[used].copy(), param=mesh.param[used].copy(),
+               fixed=np.zeros(int(used.sum()), bool))
+    try:
+        check_disc(out)
+    except PinchError as exc:
+        raise WallContactError(f"cutting the film where it touches the {wall.label}: "
+                               f"{exc}") from None
+    return out
+
+
+def junction(mesh: Mesh, start: int, end: int, position: np.ndarray,
+             walls: tuple[str, str]) -> Mesh:
+    """The film with the border arc from the SPB end ``start`` forward to the SPB end
+    ``end`` (a mirror's border between the SPBs of two walls) contracted into one vertex
+    at ``position`` on both ``walls``: their junction."""
+    return cut_border_arc(mesh, start, end, tuple(float(c) for c in position), mesh.labels,
+                          end_on=walls, end_fixed=False)
