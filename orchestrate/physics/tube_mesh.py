@@ -1,0 +1,128 @@
+"""The starting mesh of the film between two tori (rings of wire of finite thickness).
+
+Rows run along the meridian of the exact free film (:mod:`orchestrate.physics.tube`) at
+equal arc length, from the neck (``z = 0``, on ``mirror_z``) or from the bottom SPB to
+the top SPB (the last row, on constraint ``tube_top``; the first, without the mirror
+``z``, on ``tube_bottom``); columns in the angle around the axis over the arc that the
+mirrors leave (:meth:`orchestrate.physics.mesh.Domain.arc`). Facet normals point away
+from the axis, as on the catenoid's mesh, so that the SPB's in-wall normal ``n_w x T``
+points the way it does there. No vertex is fixed: the film has no wire of zero
+thickness, only the tubes, on which its SPBs slide. Lengths in ``R``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from orchestrate.physics.mesh import Domain, Mesh
+from orchestrate.physics.torus import Torus
+from orchestrate.physics.tube import TubeCatenoid
+
+#: The constraint names of the two tubes (the templates declare them).
+TUBE_LABELS = ("tube_top", "tube_bottom")
+
+
+def tube_labels(mirrors: frozenset[str]) -> tuple[str, ...]:
+    """The constraints a film between the tubes declares, in datafile order: the tubes
+    (only the top one with the mirror ``z``), then the mirror planes."""
+    tubes = TUBE_LABELS[:1] if "z" in mirrors else TUBE_LABELS
+    return tubes + Domain(frozenset(mirrors)).labels
+
+
+def tube_walls(half_separation: float, tube_radius: float,
+               mirrors: frozenset[str]) -> list[Torus]:
+    """The walls of the stored film: the top tube, and the bottom one without mirror z."""
+    top = Torus(tube_radius, half_separation, label="tube_top")
+    if "z" in mirrors:
+        return [top]
+    return [top, Torus(tube_radius, -half_separation, label="tube_bottom")]
+
+
+def mesh_counts(shape: TubeCatenoid, mirrors: frozenset[str], edge: float) -> tuple[int, int]:
+    """``(rows, columns)``: intervals along the meridian of the stored half (or whole) and
+    around the stored arc of the neck circle, for a target edge length ``edge`` (R)."""
+    a, u = shape.neck_radius, shape.u
+    half = a * math.sinh(u)  # meridian arc length from the neck to the SPB
+    rows = max(2, math.ceil(half / edge)) * (1 if "z" in mirrors else 2)
+    phi_lo, phi_hi, _, _ = Domain(frozenset(mirrors)).arc(a)
+    return rows, max(2, math.ceil((phi_hi - phi_lo) * a / edge))
+
+
+def tube_catenoid_mesh(shape: TubeCatenoid, mirrors: frozenset[str], edge: float = 0.05,
+                       counts: tuple[int, int] | None = None) -> Mesh:
+    """A structured mesh on the exact film ``shape`` (its vertices on ``r = a cosh(z/a)``,
+    its SPB rows on the tori), restricted by the mirror planes ``mirrors`` (a subset of
+    ``{"x", "y", "z"}``). ``counts``: ``(rows, columns)`` instead of those of ``edge``
+    (a mesh study doubles them exactly)."""
+    mirrors = frozenset(mirrors)
+    domain = Domain(mirrors)
+    labels = tube_labels(mirrors)
+    rows, nphi = counts if counts is not None else mesh_counts(shape, mirrors, edge)
+    a, u = shape.neck_radius, shape.u
+    # equal arc length along the meridian: s = a sinh(z/a)
+    s_max = a * math.sinh(u)
+    s = np.linspace(0.0 if "z" in mirrors else -s_max, s_max, rows + 1)
+    zs = a * np.arcsinh(s / a)
+    zs[-1] = shape.contact[1]
+    if "z" not in mirrors:
+        zs[0] = -shape.contact[1]
+    phi_lo, phi_hi, lo_side, hi_side = domain.arc(1.0)
+    closed = not lo_side
+    ncol = nphi if closed else nphi + 1
+    points, on = [], []
+    for j, z in enumerate(zs):
+        r = a * math.cosh(z / a)
+        for i in range(ncol):
+            phi = phi_lo + (phi_hi - phi_lo) * i / nphi
+            cons = set()
+            if j == rows:
+                cons.add("tube_top")
+            if j == 0:
+                cons.add("mirror_z" if "z" in mirrors else "tube_bottom")
+            if i == 0 and lo_side:
+                cons.add(lo_side)
+            if i == nphi and hi_side:
+                cons.add(hi_side)
+            points.append((r * math.cos(phi), r * math.sin(phi), z))
+            on.append([c in cons for c in labels])
+
+    def vid(i: int, j: int) -> int:
+        return j * ncol + (i % ncol if closed else i)
+
+    faces = []
+    for j in range(rows):
+        for i in range(nphi):
+            v00, v10, v01, v11 = vid(i, j), vid(i + 1, j), vid(i, j + 1), vid(i + 1, j + 1)
+            if (i + j) % 2 == 0:  # alternate the diagonals: no preferred direction
+                faces += [(v00, v10, v11), (v00, v11, v01)]
+            else:
+                faces += [(v00, v10, v01), (v10, v11, v01)]
+    n = len(points)
+    return Mesh(points=np.array(points, float), faces=np.array(faces, int), labels=labels,
+                on=np.array(on, bool).reshape(n, len(labels)), ring=np.zeros(n, int),
+                param=np.full(n, math.nan), fixed=np.zeros(n, bool))
+
+
+def stretch_onto_tubes(mesh: Mesh, half_separation: float, tube_radius: float,
+                       mirrors: frozenset[str]) -> Mesh:
+    """``mesh`` scaled in ``z`` so that its SPB rows reach tubes at ``z = +-half_separation``,
+    then its SPB vertices projected onto them: a start beyond the fold (where no exact
+    film exists) or off the exact separation. Returns a new mesh."""
+    p = mesh.points.copy()
+    walls = tube_walls(half_separation, tube_radius, frozenset(mirrors))
+    p[:, 2] *= half_separation / _centre_height(mesh, tube_radius)
+    for wall in walls:
+        on = mesh.on_constraint(wall.label)
+        p[on] = wall.project(p[on])
+    return Mesh(points=p, faces=mesh.faces.copy(), labels=mesh.labels, on=mesh.on.copy(),
+                ring=mesh.ring.copy(), param=mesh.param.copy(), fixed=mesh.fixed.copy())
+
+
+def _centre_height(mesh: Mesh, tube_radius: float) -> float:
+    """The height of the top tube's centre circle that ``mesh``'s SPB row lies on (R)."""
+    top = mesh.points[mesh.on_constraint("tube_top")]
+    rho = np.hypot(top[:, 0], top[:, 1])
+    # on the torus: (rho - 1)^2 + (z - h)^2 = w^2, contact below the centre
+    return float(np.mean(top[:, 2] + np.sqrt(np.maximum(tube_radius ** 2 - (rho - 1.0) ** 2, 0.0))))
