@@ -6,11 +6,14 @@ condition."""
 
 import math
 
+import numpy as np
 import pytest
+from scipy.linalg import eigh_tridiagonal
 from scipy.optimize import brentq, fsolve, minimize_scalar
 
 from orchestrate.physics.catenoid import A_CRITICAL, D_CRITICAL, X_CRITICAL
 from orchestrate.physics.tube import (NoTubeFilmError, family, fold, fold_tube_radius,
+                                      lowest_eigenvalue,
                                       tube_catenoid)
 
 
@@ -173,3 +176,49 @@ def test_no_film_where_the_tubes_touch_or_beyond_the_fold():
         fold(1.0)
     with pytest.raises(ValueError, match="branch"):
         tube_catenoid(0.5, 0.1, "middle")
+
+
+def finite_difference_eigenvalue(shape, n: int = 4000) -> float:
+    """The lowest eigenvalue of ``-f'' - 2 sech^2 f = lam a^2 cosh^2 f`` on ``[0, u]`` with
+    ``f'(0) = 0`` and ``f'(u) + (a cosh u / w) f(u) = 0``, by
+    second-order finite differences (ghost points for the Neumann and Robin ends; the
+    rows of the ends halved, so that the matrix stays symmetric; the generalised problem
+    with its diagonal mass made a symmetric tridiagonal one)."""
+    a, u, w = shape.neck_radius, shape.u, shape.tube_radius
+    s = np.linspace(0.0, u, n + 1)
+    h = s[1] - s[0]
+    main = 2.0 / h ** 2 - 2.0 / np.cosh(s) ** 2
+    off = -np.ones(n) / h ** 2
+    mass = a * a * np.cosh(s) ** 2
+    main[0] /= 2
+    mass[0] /= 2
+    main[-1] = main[-1] / 2 + a * math.cosh(u) / (w * h)
+    mass[-1] /= 2
+    scale = 1.0 / np.sqrt(mass)
+    return float(eigh_tridiagonal(main * scale ** 2, off * scale[:-1] * scale[1:],
+                                  eigvals_only=True, select="i", select_range=(0, 0))[0])
+
+
+@pytest.mark.parametrize("d, w", CASES)
+def test_lowest_eigenvalue_against_finite_differences(d, w):
+    """The shooting solution against a finite-difference eigenproblem of the same
+    Sturm-Liouville problem (4000 intervals: error ~ (u/4000)^2 ~ 1e-7 relative).
+    Tolerance 1e-6 relative (measured: below 7e-8)."""
+    for branch in ("stable", "unstable"):
+        shape = tube_catenoid(d, w, branch)
+        lam = lowest_eigenvalue(shape)
+        assert lam == pytest.approx(finite_difference_eigenvalue(shape), rel=1e-6)
+        assert (lam > 0) == (branch == "stable")
+
+
+@pytest.mark.parametrize("w", [0.02, 0.1, 0.4])
+def test_lowest_eigenvalue_vanishes_at_the_fold(w):
+    """The second variation's Robin term 1/w (derived from the tube's curvature) and the
+    fold (derived from the family of equilibria) agree: the eigenvalue crosses zero at
+    d_c(w), changing sign between the branches. Tolerance 1e-9 (1/R^2): the shooting's
+    root tolerance with ODE errors of 1e-11."""
+    f = fold(w)
+    assert abs(lowest_eigenvalue(tube_catenoid(f.half_separation, w))) < 1e-9
+    d = f.half_separation - 1e-4
+    assert lowest_eigenvalue(tube_catenoid(d, w, "stable")) > 0
+    assert lowest_eigenvalue(tube_catenoid(d, w, "unstable")) < 0

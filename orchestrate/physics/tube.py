@@ -168,3 +168,52 @@ def tube_catenoid(d: float, w: float, branch: str = "stable") -> TubeCatenoid:
         u = brentq(lambda s: family(s, w)[0] - d, f.u, hi, xtol=1e-15, rtol=1e-15,
                    maxiter=500)
     return TubeCatenoid(d, w, family(u, w)[1], u)
+
+
+def lowest_eigenvalue(shape: TubeCatenoid, rtol: float = 1e-11) -> float:
+    """Lowest eigenvalue (1/R^2) of the area's second variation of the free film on the
+    tubes, for the L^2 metric of the surface: the axisymmetric mode even in ``z``.
+
+    Second variation of a minimal surface meeting a wall at right angles with its
+    boundary free on it: ``Q(f) = int (|grad f|^2 - |A|^2 f^2) dA - oint h(nu, nu) f^2 dl``,
+    ``nu`` the film's unit normal (tangent to the wall at the SPB) and ``h`` the wall's
+    second fundamental form for the normal pointing out of the region the film is in
+    (into the wire). An axisymmetric film's ``nu`` lies in the meridian plane, along
+    the wire's cross-section circle, where ``h = -1/w``: the term is ``+(1/w) oint f^2``,
+    and the eigenfunctions satisfy the Robin condition ``df/deta + f/w = 0`` (``eta`` the
+    film's outward conormal), Dirichlet as ``w -> 0``. On ``r = a cosh s``, ``z = a s``
+    (``dA = a^2 cosh^2 s ds dphi``, ``|A|^2 = 2/(a^2 cosh^4 s)``) the even axisymmetric
+    mode solves ``-f'' - 2 sech^2(s) f = lambda a^2 cosh^2(s) f`` on ``[0, u]``,
+    ``f'(0) = 0``, ``f'(u) + (a cosh(u)/w) f(u) = 0``. At ``lambda = 0`` the even Jacobi
+    field ``1 - s tanh s`` meets the Robin condition exactly at the fold of
+    :func:`fold_tube_radius` (a check of the boundary term against the family). Solved
+    by shooting from ``s = 0``; the lowest eigenvalue's eigenfunction has no zero.
+    """
+    from scipy.integrate import solve_ivp
+
+    a, u, w = shape.neck_radius, shape.u, shape.tube_radius
+    robin = a * math.cosh(u) / w
+
+    def shoot(lam: float) -> tuple[float, int]:
+        def rhs(s, y):
+            return [y[1], -(2.0 / math.cosh(s) ** 2 + lam * a * a * math.cosh(s) ** 2) * y[0]]
+        sol = solve_ivp(rhs, (0.0, u), [1.0, 0.0], method="DOP853", rtol=rtol, atol=rtol,
+                        dense_output=True)
+        f, df = sol.y[0, -1], sol.y[1, -1]
+        grid = sol.sol(np.linspace(0.0, u, 400))[0]
+        zeros = int(np.sum(np.sign(grid[1:]) != np.sign(grid[:-1])))
+        return df + robin * f, zeros
+
+    # below the lowest eigenvalue the solution has no zero and the residual keeps the
+    # sign it has at lam -> -inf (f grows like cosh: positive); step up to the first change
+    lam, step = -2.0 / (a * a), 0.5 / (a * a)
+    b0, _ = shoot(lam)
+    while b0 <= 0:
+        lam -= 10 * step
+        b0, _ = shoot(lam)
+    while True:
+        b1, zeros = shoot(lam + step)
+        if b1 <= 0 or zeros:
+            break
+        lam += step
+    return brentq(lambda x: shoot(x)[0], lam, lam + step, xtol=1e-13, rtol=1e-13)
