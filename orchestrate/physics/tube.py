@@ -170,7 +170,8 @@ def tube_catenoid(d: float, w: float, branch: str = "stable") -> TubeCatenoid:
     return TubeCatenoid(d, w, family(u, w)[1], u)
 
 
-def lowest_eigenvalue(shape: TubeCatenoid, rtol: float = 1e-11) -> float:
+def lowest_eigenvalue(shape: TubeCatenoid, rtol: float = 1e-11,
+                      wall_curvature: bool = True) -> float:
     """Lowest eigenvalue (1/R^2) of the area's second variation of the free film on the
     tubes, for the L^2 metric of the surface: the axisymmetric mode even in ``z``.
 
@@ -188,11 +189,13 @@ def lowest_eigenvalue(shape: TubeCatenoid, rtol: float = 1e-11) -> float:
     field ``1 - s tanh s`` meets the Robin condition exactly at the fold of
     :func:`fold_tube_radius` (a check of the boundary term against the family). Solved
     by shooting from ``s = 0``; the lowest eigenvalue's eigenfunction has no zero.
+    ``wall_curvature=False`` drops the boundary term (a Neumann condition ``f'(u) = 0``):
+    what a Hessian without the constraint's curvature would approximate.
     """
     from scipy.integrate import solve_ivp
 
     a, u, w = shape.neck_radius, shape.u, shape.tube_radius
-    robin = a * math.cosh(u) / w
+    robin = a * math.cosh(u) / w if wall_curvature else 0.0
 
     def shoot(lam: float) -> tuple[float, int]:
         def rhs(s, y):

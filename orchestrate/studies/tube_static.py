@@ -4,10 +4,11 @@ contact angle on each wire and the lowest eigenvalue of the area Hessian.
 
 A prototype of the tube system for the step engine (which will own the session and the
 relaxation loop): it drives :class:`orchestrate.evolver.surface.Surface` directly. The
-film is relaxed by Newton sweeps (``hessian_seek``: a line search that never raises the
-area, so that beyond the fold the film runs away instead of climbing to the unstable
-branch) until one sweep moves no vertex by more than ``tolerance`` mean edge lengths and
-changes no ``cos Psi`` by more than ``tolerance``. Evolver's ``hessian`` on vertices
+film is relaxed by Newton sweeps with a line search (``hessian_seek``: it never raises
+the area, so that beyond the fold the film runs away instead of jumping to the unstable
+branch) until a sweep changes it by less than :data:`SEEK_DONE`, then by plain Newton
+sweeps (``hessian``, quadratic convergence) until one sweep moves no vertex by more than
+``tolerance`` mean edge lengths and changes no ``cos Psi`` by more than ``tolerance``. Evolver's ``hessian`` on vertices
 of a level-set constraint includes the constraint's curvature (the second-order
 correction ``-grad g (grad g . grad g)^-1 (P^T D^2 g P)`` contracted with the energy
 gradient: ``hessian.c``, the vertex ``conhess``; the manual's eigenvalue tutorial: "The
@@ -28,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from orchestrate.evolver.driver import Evolver, EvolverError
-from orchestrate.evolver.surface import INDEFINITE, OFF_CONSTRAINT, Surface
+from orchestrate.evolver.surface import Surface
 from orchestrate.evolver.tube_render import render_tube_catenoid
 from orchestrate.physics.contact import contact_angles
 from orchestrate.physics.measure import ring_neck_radius
@@ -39,6 +40,10 @@ from orchestrate.physics.tube_mesh import (stretch_onto_tubes, tube_catenoid_mes
                                            tube_walls)
 
 log = logging.getLogger(__name__)
+
+#: The largest sweep change (mean edges, cos Psi) at which the line-searched sweeps give
+#: way to plain Newton sweeps (see :func:`_relax_and_measure`).
+SEEK_DONE = 1e-4
 
 #: Parts of the whole film each mirror count stores (area of the whole = stored x this).
 _COPIES = {0: 1, 1: 2, 2: 4, 3: 8}
@@ -114,9 +119,10 @@ def _relax_and_measure(job: TubeSolve, surface: Surface) -> dict:
     mesh = surface.export()
     cos_before = _cos_psi(mesh, walls)
     residual, sweeps, indefinite = math.inf, 0, 0
+    method = job.method
     while sweeps < job.max_sweeps:
         try:
-            bad, new = surface.relax_and_export(job.method)
+            bad, new = surface.relax_and_export(method)
         except EvolverError as exc:  # the film ran away (beyond the fold): not converged
             log.info("relaxation failed after %d sweeps: %s", sweeps, str(exc).splitlines()[0])
             return {"status": f"failed after {sweeps} sweeps", "converged": False,
@@ -126,10 +132,17 @@ def _relax_and_measure(job: TubeSolve, surface: Surface) -> dict:
         sweeps += 1
         indefinite += bool(bad)
         cos_now = _cos_psi(new, walls)
-        residual = _change(mesh, new, cos_before, cos_now)
+        change = _change(mesh, new, cos_before, cos_now)
         mesh, cos_before = new, cos_now
-        if residual <= job.tolerance:
-            break
+        if method == "hessian":
+            residual = change
+            if residual <= job.tolerance:
+                break
+        elif change <= SEEK_DONE:
+            # hessian_seek's line search stops moving (a step of exactly zero) once the
+            # area's change is below rounding, with the film still ~1e-5 off near the
+            # fold: a zero step is not convergence. Newton's full steps finish from here.
+            method = "hessian"
     converged = residual <= job.tolerance and np.isfinite(mesh.points).all()
     report = {
         "status": "ok" if converged else f"not converged: residual {residual:.3g} after "
@@ -156,9 +169,10 @@ def _relax_and_measure(job: TubeSolve, surface: Surface) -> dict:
 def _cos_psi(mesh: Mesh, walls) -> np.ndarray:
     """``cos Psi`` at every SPB vertex on every wall, chain after chain."""
     parts = []
-    for wall in walls:
-        for c in contact_angles(mesh, spb_chains(mesh, wall.label), wall):
-            parts.append(c.cos_psi)
+    with np.errstate(invalid="ignore", divide="ignore"):  # a film that ran away: nan
+        for wall in walls:
+            for c in contact_angles(mesh, spb_chains(mesh, wall.label), wall):
+                parts.append(c.cos_psi)
     return np.concatenate(parts) if parts else np.zeros(0)
 
 
@@ -175,5 +189,3 @@ def _change(before: Mesh, after: Mesh, cos_before: np.ndarray, cos_after: np.nda
     return max(moved, dcos) if math.isfinite(moved) else math.inf
 
 
-# the warnings a sweep may print without failing (Evolver prints them during normal work)
-ALLOWED = (INDEFINITE, OFF_CONSTRAINT)
