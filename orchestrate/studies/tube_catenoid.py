@@ -5,7 +5,7 @@ separation from the Hessian against the fold of the exact family.
 
 Usage: ``python -m orchestrate.studies.tube_catenoid [--out runs/tube_catenoid]
 [--edges 0.1 0.05 0.025] [--cases 0.6:0.1 0.5:0.05 0.65:0.02] [--critical 0.05 0.2]
-[--critical-edges 0.1 0.05] [--tol 1e-4]`` (about a CPU minute at the defaults).
+[--critical-edges 0.1 0.05 0.025] [--tol 1e-5]`` (about 20 CPU seconds at the defaults).
 Each mesh level doubles the previous one's rows and columns exactly (the first from
 ``--edges``' first edge), one eighth of the film (mirrors x, y, z). The critical
 separation is bisected on "the relaxation converges and the lowest eigenvalue is
@@ -122,8 +122,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--cases", type=_case, nargs="+",
                    default=[(0.6, 0.1), (0.5, 0.05), (0.65, 0.02), (0.65, 0.3)])
     p.add_argument("--critical", type=float, nargs="*", default=[0.05, 0.2])
-    p.add_argument("--critical-edges", type=float, nargs="+", default=[0.1, 0.05])
-    p.add_argument("--tol", type=float, default=1e-4)
+    p.add_argument("--critical-edges", type=float, nargs="+", default=[0.1, 0.05, 0.025])
+    p.add_argument("--tol", type=float, default=1e-5)
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     conv = [convergence(d, w, args.edges[0], len(args.edges)) for d, w in args.cases]
