@@ -5,9 +5,9 @@ separation from the Hessian against the fold of the exact family.
 
 Usage: ``python -m orchestrate.studies.tube_catenoid [--out runs/tube_catenoid]
 [--edges 0.1 0.05 0.025] [--cases 0.6:0.1 0.5:0.05 0.65:0.02] [--critical 0.05 0.2]
-[--critical-edges 0.1 0.05 0.025] [--tol 1e-5]`` (about 20 CPU seconds at the defaults).
+[--critical-edges 0.1 0.05 0.025] [--tol 1e-6]`` (about 30 CPU seconds at the defaults).
 Each mesh level doubles the previous one's rows and columns exactly (the first from
-``--edges``' first edge), one eighth of the film (mirrors x, y, z). The critical
+the first edge given), one eighth of the film (mirrors x, y, z). The critical
 separation is bisected on "the relaxation converges and the lowest eigenvalue is
 positive", starting beyond the exact fold from the fold's film scaled in z onto the
 tubes (:func:`orchestrate.physics.tube_mesh.stretch_onto_tubes`).
@@ -16,7 +16,8 @@ Writes ``summary.json``: ``convergence`` (per case and level: vertices, neck rad
 its error, area error, max |cos Psi|, eigenvalue and its error against the
 Sturm-Liouville eigenvalue of :func:`orchestrate.physics.tube.lowest_eigenvalue`, and
 the observed orders between levels) and ``critical`` (per tube radius and edge: the
-bracket, ``d_critical``, the exact fold, the eigenvalue at the bracket's stable end).
+bracket, ``d_critical``, the exact fold, the eigenvalue at the bracket's stable end) with
+``critical_orders`` (the observed orders of its error per tube radius).
 """
 
 from __future__ import annotations
@@ -56,7 +57,7 @@ def convergence(d: float, w: float, edge: float, levels: int = 3) -> dict:
                       "eigenvalue_error": r["lowest_eigenvalue"] - lam,
                       "evolver_cpu_s": r["evolver_cpu_s"]})
     orders = {key: [_order(a[key], b[key]) for a, b in zip(table, table[1:])]
-              for key in ("neck_error", "area_error", "eigenvalue_error", "cos_psi_max")}
+              for key in ("neck_error", "area_error", "eigenvalue_error")}
     return {"half_separation": d, "tube_radius": w, "exact_neck_radius": exact.neck_radius,
             "exact_area_norm": exact.area_norm, "exact_eigenvalue": lam, "levels": table,
             "orders": orders}
@@ -69,27 +70,33 @@ def _order(coarse: float, fine: float) -> float:
     return math.log2(abs(coarse) / abs(fine))
 
 
-def stable(d: float, w: float, edge: float) -> dict:
+def stable(d: float, w: float, edge: float, counts: tuple[int, int] | None = None) -> dict:
     """Relax the eighth film at half-separation ``d`` from the nearest exact film; stable
     when the relaxation converges and the lowest eigenvalue is positive."""
-    r = solve(TubeSolve(d, w, EIGHTH, edge))
+    r = solve(TubeSolve(d, w, EIGHTH, edge, counts))
     r["stable"] = bool(r["converged"] and r["lowest_eigenvalue"] > 0)
     return r
 
 
-def critical(w: float, edge: float, tol: float = 1e-4, width: float = 0.02) -> dict:
-    """Bisect the half-separation in ``d_c(w) +- width`` to ``tol`` on :func:`stable`."""
+def critical(w: float, edge: float, tol: float = 1e-5, width: float = 0.02,
+             level: int = 0) -> dict:
+    """Bisect the half-separation in ``d_c(w) +- width`` to ``tol`` on :func:`stable`, on
+    the mesh of the fold's film at ``edge`` with its rows and columns doubled ``level``
+    times (so that levels of one study are exact refinements)."""
     t0 = time.monotonic()
     exact = fold(w)
+    rows, cols = mesh_counts(tube_catenoid(exact.half_separation, w), EIGHTH, edge)
+    counts = (rows * 2 ** level, cols * 2 ** level)
+    edge = edge / 2 ** level
     lo, hi = exact.half_separation - width, exact.half_separation + width
-    low, high = stable(lo, w, edge), stable(hi, w, edge)
+    low, high = stable(lo, w, edge, counts), stable(hi, w, edge, counts)
     if not low["stable"] or high["stable"]:
         raise RuntimeError(f"w = {w}, edge {edge}: [{lo}, {hi}] does not bracket the fold "
                            f"(stable at lo: {low['stable']}, at hi: {high['stable']})")
     probes = 2
     while hi - lo > tol:
         mid = 0.5 * (lo + hi)
-        r = stable(mid, w, edge)
+        r = stable(mid, w, edge, counts)
         probes += 1
         log.info("w %g edge %g: d = %.6f %s (lowest eigenvalue %.4g)", w, edge, mid,
                  "stable" if r["stable"] else "unstable", r["lowest_eigenvalue"])
@@ -122,8 +129,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--cases", type=_case, nargs="+",
                    default=[(0.6, 0.1), (0.5, 0.05), (0.65, 0.02), (0.65, 0.3)])
     p.add_argument("--critical", type=float, nargs="*", default=[0.05, 0.2])
-    p.add_argument("--critical-edges", type=float, nargs="+", default=[0.1, 0.05, 0.025])
-    p.add_argument("--tol", type=float, default=1e-5)
+    p.add_argument("--critical-edges", type=float, nargs="+", default=[0.1, 0.05, 0.025],
+                   help="the first edge and (by their count) the number of levels")
+    p.add_argument("--tol", type=float, default=1e-6)
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     conv = [convergence(d, w, args.edges[0], len(args.edges)) for d, w in args.cases]
@@ -135,13 +143,18 @@ def main(argv: list[str] | None = None) -> int:
                      row["area_error"], row["cos_psi_max"], row["eigenvalue"],
                      row["eigenvalue_error"])
         log.info("  orders: %s", {k: [round(x, 2) for x in v] for k, v in c["orders"].items()})
-    crit = [critical(w, h, args.tol) for w in args.critical for h in args.critical_edges]
+    crit = [critical(w, args.critical_edges[0], args.tol, level=k) for w in args.critical
+            for k in range(len(args.critical_edges))]
+    crit_orders = {str(w): [_order(a["error"], b["error"]) for a, b in zip(rows, rows[1:])]
+                   for w in args.critical
+                   for rows in [[c for c in crit if c["tube_radius"] == w]]}
     for c in crit:
         log.info("w %.3f edge %.3f  V %5d  d_c %.5f  exact %.5f  error %+.1e", c["tube_radius"],
                  c["edge"], c["vertices"], c["d_critical"], c["exact_d_critical"], c["error"])
     fmt.make_output_dir(args.out)
     write_json(args.out / fmt.SUMMARY, {
-        "convergence": conv, "critical": crit, "tolerance": args.tol,
+        "convergence": conv, "critical": crit, "critical_orders": crit_orders,
+        "tolerance": args.tol,
         "method": "one eighth of the film (mirrors x, y, z), SPB free on the tori "
                   "(level-set constraints), hessian_seek to 1e-9 (vertex moves in mean "
                   "edges, cos Psi); lowest eigenvalue of the area Hessian (hessian_normal, "

@@ -66,7 +66,7 @@ def test_critical_separation_from_the_hessian_is_the_fold():
     The wires' curvature term moves the threshold: without it the eigenvalue is
     negative at every separation of the stable branch (previous test)."""
     for w in (0.05, 0.2):
-        c = critical(w, 0.05, tol=1e-5)
+        c = critical(w, 0.1, tol=1e-5, level=1)
         assert abs(c["d_critical"] - fold(w).half_separation) < 5e-4, c
         assert c["d_critical"] > 0.6627434 + (2e-3 if w == 0.2 else 0)  # past the rings' d_c
         assert 0 < c["eigenvalue_at_stable_end"] < 0.2
