@@ -68,6 +68,7 @@ class TubeSolve:
     max_sweeps: int = 40
     eigenvalue: bool = True
     timeout: float = 300.0
+    keep_mesh: bool = False  # put the relaxed mesh into the report ("mesh")
 
 
 def start_mesh(job: TubeSolve) -> tuple[Mesh, str]:
@@ -157,6 +158,8 @@ def _relax_and_measure(job: TubeSolve, surface: Surface) -> dict:
                             for w in walls),
         "inside_wire": max(float(max(0.0, -w.gap(mesh.points).min())) for w in walls),
     }
+    if job.keep_mesh:
+        report["mesh"] = mesh
     if job.eigenvalue:
         try:
             report["lowest_eigenvalue"] = surface.lowest_eigenvalue() if converged else math.nan

@@ -1,0 +1,105 @@
+"""The starting mesh of a one-sided (Möbius) film spanning the standard band's boundary,
+on a wire of zero thickness or with its SPB on a tube around the boundary.
+
+The start is the ruled band ``X(u, s) = e_r(u) + s m(u)``, ``u`` in ``[0, 2 pi)``,
+``|s| <= b - w``, with ``m(u) = cos(u/2) e_r + sin(u/2) e_z`` the ruling (not a minimal
+surface: relaxation makes it one). Its edge ``s = +(b - w)`` at ``u`` is the tube point
+``C(u) - w m(u)`` (curve parameter ``U = u``, tube angle ``v = pi``: the side facing the
+band), and its edge ``s = -(b - w)`` is ``C(u + 2 pi) - w m(u + 2 pi)`` (``U = u + 2 pi``,
+``v = pi``) since ``m(u + 2 pi) = -m(u)``: one closed SPB, ``U`` in ``[0, 4 pi)``. With
+``w = 0`` the edge is the wire ``C`` itself.
+
+Columns ``i = 0 .. n_u - 1`` around, rows ``j = 0 .. n_s`` across; the column after the
+last is the first one turned over (``(n_u, j) = (0, n_s - j)``), so the facets cannot be
+oriented consistently: across that seam two neighbouring facets run their common edge
+the same way. Nothing here relies on an orientation. Lengths in ``R``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from orchestrate.physics.mesh import Mesh
+
+
+@dataclass
+class MobiusMesh:
+    """The mesh and, per vertex, the SPB's boundary parameters ``(U, v)`` (nan off it)."""
+
+    mesh: Mesh
+    params: np.ndarray  # (N, 2): curve parameter U and tube angle v of SPB vertices
+    on_spb: np.ndarray  # (N,) bool
+
+
+def band_point(u: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """``e_r(u) + s m(u)``: the ruled band (R)."""
+    u, s = np.asarray(u, float), np.asarray(s, float)
+    c = np.cos(u / 2)
+    return np.stack([(1 + s * c) * np.cos(u), (1 + s * c) * np.sin(u), s * np.sin(u / 2)],
+                    axis=-1)
+
+
+def mobius_mesh(b: float, w: float, n_u: int, n_s: int, crossed: bool = False) -> MobiusMesh:
+    """The ruled band of half-width ``b - w`` on ``n_u`` columns and ``n_s`` rows; its
+    edge vertices carry the boundary ``tube`` (``w > 0``) or ``wire`` (``w = 0``).
+
+    Each cell is cut into two triangles by alternating diagonals, or (``crossed``) into
+    four around a vertex at its centre: then the mesh has the boundary curve's symmetry,
+    the half-turn about the x axis, ``(x, y, z) -> (x, -y, -z)``, which maps the cell
+    ``(i, j)`` onto ``(n_u - 1 - i, n_s - 1 - j)`` (``X(-u, s) = X(2 pi - u, -s)``), and a
+    symmetric film's branch can lose stability to a mode that breaks it (a pitchfork)
+    instead of passing it by (the imperfect pitchfork of a mesh without the symmetry)."""
+    if not (0 <= w < b):
+        raise ValueError(f"tube radius w = {w!r} must be in [0, b = {b!r})")
+    if n_u < 3 or n_s < 2:
+        raise ValueError(f"need at least 3 columns and 2 rows, got {n_u} and {n_s}")
+    half = b - w
+    u = 2 * math.pi * np.arange(n_u) / n_u
+    s = np.linspace(-half, half, n_s + 1)
+    uu, ss = np.meshgrid(u, s, indexing="ij")
+    points = band_point(uu, ss).reshape(-1, 3)
+    n = len(points)
+    on_spb = np.zeros((n_u, n_s + 1), bool)
+    on_spb[:, 0] = on_spb[:, -1] = True
+    params = np.full((n_u, n_s + 1, 2), np.nan)
+    params[:, -1, 0] = u  # s = +half: U = u
+    params[:, 0, 0] = u + 2 * math.pi  # s = -half: U = u + 2 pi
+    params[:, 0, 1] = params[:, -1, 1] = math.pi
+
+    def vid(i: int, j: int) -> int:
+        if i == n_u:  # the first column, turned over: (0, n_s - j)
+            return n_s - j
+        return i * (n_s + 1) + j
+
+    faces = []
+    centres = []
+    for i in range(n_u):
+        for j in range(n_s):
+            a, bb, c, d = vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1)
+            if crossed:
+                e = n + len(centres)
+                centres.append(band_point(u[i] + math.pi / n_u, 0.5 * (s[j] + s[j + 1])))
+                faces += [(a, bb, e), (bb, c, e), (c, d, e), (d, a, e)]
+            elif (i + j) % 2 == 0:
+                faces += [(a, bb, c), (a, c, d)]
+            else:
+                faces += [(a, bb, d), (bb, c, d)]
+    extra = len(centres)
+    if extra:
+        points = np.concatenate([points, np.array(centres)])
+    ring = np.concatenate([on_spb.ravel(), np.zeros(extra, bool)]).astype(int)
+    total = n + extra
+    mesh = Mesh(points=points, faces=np.array(faces, int), labels=(),
+                on=np.zeros((total, 0), bool), ring=ring, param=np.full(total, math.nan),
+                fixed=np.zeros(total, bool))
+    return MobiusMesh(mesh, np.concatenate([params.reshape(-1, 2), np.full((extra, 2), np.nan)]),
+                      ring > 0)
+
+
+def counts_for_edge(b: float, w: float, edge: float) -> tuple[int, int]:
+    """``(n_u, n_s)`` for a target edge length (R): around the core circle (length 2 pi)
+    and across the band (width 2 (b - w))."""
+    return max(8, math.ceil(2 * math.pi / edge)), max(2, math.ceil(2 * (b - w) / edge))
