@@ -134,3 +134,19 @@ def test_normal_lines_ignore_facet_orientation():
     assert np.allclose(np.abs(np.einsum("ij,ij->i", lines, normal_lines(flipped))), 1.0)
     # and on the ruled band they are its normal lines (the band's normal along u at s = 0)
     assert np.allclose(np.linalg.norm(lines, axis=1), 1.0)
+
+
+def test_crossed_mesh_has_the_curves_half_turn_symmetry():
+    """(x, y, z) -> (x, -y, -z) maps the crossed mesh's vertices and facets onto
+    themselves, and the alternating one's for even counts only."""
+    for crossed, n_u, n_s, symmetric in ((True, 21, 5, True), (False, 21, 5, False),
+                                         (False, 20, 4, True)):
+        m = mobius_mesh(0.5, 0.1, n_u, n_s, crossed).mesh
+        image = m.points * np.array([1.0, -1.0, -1.0])
+        index = {tuple(np.round(p, 12)): k for k, p in enumerate(m.points)}
+        where = [index.get(tuple(np.round(q, 12))) for q in image]
+        assert None not in where  # the vertices are symmetric either way
+        faces = {frozenset(f) for f in m.faces.tolist()}
+        mapped = {frozenset(where[v] for v in f) for f in m.faces.tolist()}
+        assert (mapped == faces) == symmetric
+    assert len(mobius_mesh(0.5, 0.1, 20, 4, True).mesh.faces) == 4 * 20 * 4
