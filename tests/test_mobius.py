@@ -138,9 +138,9 @@ def test_normal_lines_ignore_facet_orientation():
 
 def test_crossed_mesh_has_the_curves_half_turn_symmetry():
     """(x, y, z) -> (x, -y, -z) maps the crossed mesh's vertices and facets onto
-    themselves, and the alternating one's for even counts only."""
-    for crossed, n_u, n_s, symmetric in ((True, 21, 5, True), (False, 21, 5, False),
-                                         (False, 20, 4, True)):
+    themselves, and the alternating one's when n_u + n_s is even."""
+    for crossed, n_u, n_s, symmetric in ((True, 21, 4, True), (False, 21, 4, False),
+                                         (False, 21, 5, True)):
         m = mobius_mesh(0.5, 0.1, n_u, n_s, crossed).mesh
         image = m.points * np.array([1.0, -1.0, -1.0])
         index = {tuple(np.round(p, 12)): k for k, p in enumerate(m.points)}

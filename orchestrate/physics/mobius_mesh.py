@@ -50,7 +50,7 @@ def mobius_mesh(b: float, w: float, n_u: int, n_s: int, crossed: bool = False) -
     four around a vertex at its centre. The boundary curve has one symmetry, the half-turn
     about the x axis, ``(x, y, z) -> (x, -y, -z)``, which maps the cell ``(i, j)`` onto
     ``(n_u - 1 - i, n_s - 1 - j)`` (``X(-u, s) = X(2 pi - u, -s)``): the crossed mesh has
-    it always, the alternating one when ``n_u`` and ``n_s`` are even."""
+    it always, the alternating one when ``n_u + n_s`` is even."""
     if not (0 <= w < b):
         raise ValueError(f"tube radius w = {w!r} must be in [0, b = {b!r})")
     if n_u < 3 or n_s < 2:
