@@ -1,8 +1,10 @@
 """Static one-sided (Möbius) film on the standard band's boundary: on a wire of zero
 thickness, or with its SPB on a tube around the wire, free to slide on it or held.
 
-Usage: ``python -m orchestrate.studies.mobius_static [--out runs/mobius_static]
-[--b 0.3 0.5 0.7] [--w 0.1 0.05 0.02 0] [--edge 0.1]`` (a few CPU seconds per film).
+Usage: ``python -m orchestrate.studies.mobius_static [--out runs/mobius_static] [--b 0.5]
+[--w 0.08 0.04 0.02 0.01] [--edge 0.05] [--widths 0.5 0.6 ... 0.73] [--continuation-w 0 0.05]``
+(about a CPU minute at the defaults): the limit w -> 0 at one half-width, then the films
+followed in the half-width (:func:`continuation`) on the wire and on tubes.
 
 Evolver holds the film with every SPB vertex fixed (on the datafile's two-parameter
 boundary ``tube``, or on the wire) and relaxes its interior: Newton sweeps with the
@@ -204,27 +206,47 @@ def continuation(bs: list[float], w: float, edge: float = 0.1, spb: str = "free"
     return rows
 
 
+def _plain(r: dict) -> dict:
+    return {k: v for k, v in r.items() if k not in ("points", "spb_angles")}
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m orchestrate.studies.mobius_static",
                                 description=__doc__.split("\n")[0])
     p.add_argument("--out", type=Path, default=RUNS / "mobius_static")
-    p.add_argument("--b", type=float, nargs="+", default=[0.3, 0.5, 0.7])
-    p.add_argument("--w", type=float, nargs="+", default=[0.1, 0.05, 0.02, 0.0])
-    p.add_argument("--edge", type=float, default=0.1)
+    p.add_argument("--b", type=float, default=0.5, help="half-width of the w -> 0 table")
+    p.add_argument("--w", type=float, nargs="+", default=[0.08, 0.04, 0.02, 0.01])
+    p.add_argument("--edge", type=float, default=0.05)
+    p.add_argument("--widths", type=float, nargs="+",
+                   default=[0.5, 0.6, 0.65, 0.68, 0.7, 0.705, 0.71, 0.715, 0.72, 0.725, 0.73],
+                   help="half-widths of the continuation (increasing)")
+    p.add_argument("--continuation-w", type=float, nargs="+", default=[0.0, 0.05])
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    rows = []
-    for b in args.b:
-        for w in args.w:
-            for spb in (("free", "held") if w > 0 else ("held",)):
-                r = solve(MobiusSolve(b, w, args.edge, spb=spb))
-                rows.append(r)
-                log.info("b %.3f w %.3f %-4s V %5d area %.6f |cos Psi| %.1e  lowest free %s "
-                         "held %s (Evolver %.4f)", b, w, spb, r["vertices"], r["area"],
-                         r["cos_psi_max"], r.get("eigenvalues_free", ["-"])[0],
-                         r["eigenvalues_held"][0], r["evolver_eigenvalue_held"])
+    wire = solve(MobiusSolve(args.b, 0.0, args.edge, spb="held"))
+    limit = [_plain(wire)]
+    log.info("b %.3f wire: area %.6f lowest %.4f (Evolver %.4f)", args.b, wire["area"],
+             wire["eigenvalues_held"][0], wire["evolver_eigenvalue_held"])
+    for w in args.w:
+        for spb in ("free", "held"):
+            r = solve(MobiusSolve(args.b, w, args.edge, spb=spb))
+            limit.append(_plain(r))
+            log.info("b %.3f w %.3f %-4s V %5d area %.6f (wire - area)/w %.4f |cos Psi| %.1e "
+                     "lowest free %s held %.4f", args.b, w, spb, r["vertices"], r["area"],
+                     (wire["area"] - r["area"]) / w, r["cos_psi_max"],
+                     r.get("eigenvalues_free", [math.nan])[0], r["eigenvalues_held"][0])
+    branches = {}
+    for w in args.continuation_w:
+        rows = continuation(args.widths, w, args.edge, "free" if w > 0 else "held")
+        branches[str(w)] = [_plain(r) for r in rows]
+        for r in rows:
+            log.info("w %.3f b %.3f V %5d area %.6f lowest free %s held %.4f converged %s", w,
+                     r["half_width"], r["vertices"], r["area"],
+                     r.get("eigenvalues_free", [math.nan])[0], r["eigenvalues_held"][0],
+                     r["converged"])
     fmt.make_output_dir(args.out)
-    write_json(args.out / fmt.SUMMARY, {"films": rows, "edge": args.edge})
+    write_json(args.out / fmt.SUMMARY, {"edge": args.edge, "limit_w_to_zero": limit,
+                                         "continuation": branches})
     print(f"wrote {args.out / fmt.SUMMARY}")
     return 0
 
