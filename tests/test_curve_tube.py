@@ -57,8 +57,8 @@ def test_mobius_strands_are_2b_apart_and_perpendicular(b):
 
 
 def test_mobius_radius_of_curvature_falls_below_b_past_065():
-    """The issue's statement verified: the smallest radius of curvature equals the half
-    strand distance b at b = 0.6531, and is below b beyond (so the curvature limits w)."""
+    """The smallest radius of curvature equals the half strand distance b at b = 0.6531,
+    and is below b beyond (so there the curvature limits w)."""
     b_star = mobius_curvature_crossover()
     assert b_star == pytest.approx(0.6531, abs=1e-4)
     assert min_radius_of_curvature(MobiusBoundary(0.6)) > 0.6
