@@ -27,6 +27,7 @@ TABLE1 := hemicatenoid_n12_s5 hemicatenoid_n23_s5 hemicatenoid_n1_s5 hemicatenoi
 .PHONY: help setup venv evolver demo test test-fast physics stress check render run \
         figures figures-quick fig5 fig6 fig7 fig8 table1 movie rod-figure stl gallery gallery-all \
         critical bench-relax bench-cost bench-naive accuracy separation bench rod-convergence \
+        tube-catenoid \
         sweep fit vtk clean clobber need-%
 
 help: ## list the targets
@@ -179,6 +180,10 @@ sweep: need-SWEEP setup ## run a parameter sweep (SWEEP=file.toml; WORKERS=n) in
 critical: runs/critical/summary.json ## critical half-separation d_c by bisection on the Hessian (~15 s)
 runs/critical/summary.json: $(CODE) | setup
 	$(PY) -m orchestrate.studies.critical --out $(@D)
+
+tube-catenoid: runs/tube_catenoid/summary.json ## the film between tubes (rings of wire of finite thickness) against the exact film: convergence and d_c(w) (~15 CPU s)
+runs/tube_catenoid/summary.json: $(CODE) | setup
+	$(PY) -m orchestrate.studies.tube_catenoid --out $(@D)
 
 bench-relax: runs/bench/relax.csv ## relaxation strategies: CPU seconds against vertex count (~5 min)
 runs/bench/relax.csv: $(CODE) | setup

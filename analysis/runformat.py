@@ -239,6 +239,18 @@ FRAME_SUMMARY_KEYS: dict[str, str] = {
     "evolver_cpu_s": "CPU seconds of Evolver", "python_cpu_s": "CPU seconds of the orchestrator",
 }
 
+#: Keys a static film between rings of wire of finite thickness (``[rings] tube_radius``)
+#: adds to the static catenoid's ``summary.json`` (which has ``neck_radius``,
+#: ``area_norm`` over 2 pi R^2, ``lowest_eigenvalue``, ``exact_neck_radius``,
+#: ``exact_area_norm``, ``cos_psi_min``, ``cos_psi_max`` as without tubes).
+TUBE_SUMMARY_KEYS: dict[str, str] = {
+    "tube_radius": "w, the rings' wire radius (R)",
+    "half_separation": "d, the tube centres at z = +-d (R)",
+    "exact_d_critical": "the fold d_c(w) of the exact free film's family (R)",
+    "exact_lowest_eigenvalue": "the exact free film's lowest eigenvalue of the second "
+                               "variation with the wire's curvature term (1/R^2)",
+}
+
 SNAPSHOT_COLUMNS: tuple[Column, ...] = (
     Column("step", "", "step number"),
     Column("t", "R/v0", "simulated time"),

@@ -36,6 +36,8 @@ from orchestrate.paths import evolver_binary
 ROOT = Path(__file__).resolve().parents[1]
 QUICK = (ROOT / "runs" / "hemicatenoid_n23_s5_quick.toml").read_text()
 BASE = QUICK.replace('preset = "draft"', 'name = "hostile"\npreset = "draft"')
+#: The film between rings of wire of finite thickness (tubes), static.
+TUBES = (ROOT / "runs" / "tube_catenoid_static.toml").read_text()
 
 
 @dataclass
@@ -199,6 +201,15 @@ CASES: list[Case] = [
     check(replace("v0 = 1.0", "gamma = 1.0\neta = 1e-5\nprefactor = 1e-3"), "friction.eta",
           "v0 = (gamma/eta)"),
     check(replace("thickness = 0.008", "thickness = 0.7"), "plate.thickness"),
+    # -- rings of wire of finite thickness (tubes) ---------------------------------------
+    check(TUBES.replace("tube_radius = 0.1", "tube_radius = 0.6"), "rings.tube_radius",
+          "tubes touch"),
+    check(TUBES.replace("tube_radius = 0.1", "tube_radius = 1.0"), "rings.tube_radius",
+          "[0, 1)"),
+    check(TUBES.replace("half_separation = 0.6", "half_separation = 0.67"),
+          "geometry.half_separation", "fold d_c"),
+    check(TUBES.replace('["x", "y", "z"]', '["x", "z"]') + "\n[plate]\nthickness = 0.008\n",
+          "plate", "pass through both wires"),
     # -- sizes and numerical keys -----------------------------------------------------------
     check(add("mesh", "edge = 1e-4\nedge_min = 1e-5"), "mesh.edge", "max_vertices"),
     check(add("mesh", "edge_min = 1e-4\nedge_max = 0.002"), "mesh.edge_max", "max_vertices"),

@@ -1,14 +1,15 @@
 """The [rings] section (orchestrate.scene.rings): its key through the house's generic
-section reader, and the hostile combinations (tubes touching, tube as thick as the
-ring, beyond the fold, a plate or a rod through the wire, a geometry without rings)."""
+section reader, and the hostile combinations the catenoid kind refuses
+(orchestrate.scene.kinds: tubes touching, beyond the fold, a plate through the wire, a
+geometry without two rings, the mirrors one tube needs, friction)."""
 
 import pytest
 
 from orchestrate.physics.catenoid import D_CRITICAL
 from orchestrate.physics.tube import fold
 from orchestrate.scene.fields import SceneError
-from orchestrate.scene.load import _build
-from orchestrate.scene.rings import Rings, check_rings, max_half_separation
+from orchestrate.scene.load import _build, scene_from_dict
+from orchestrate.scene.rings import Rings, max_half_separation
 
 PATH = "runs/tube.toml"
 
@@ -38,29 +39,43 @@ def test_bad_values_name_the_file_and_the_key(table, key):
     assert err.value.key == key and str(err.value).startswith(PATH)
 
 
-def combination(w, d=0.6, kind="catenoid", plate=False, rod=False):
-    check_rings(Rings(w), PATH, kind, d, plate, rod)
+def scene(w, d=0.6, **sections):
+    """A scene table of the film between tubes of radius ``w`` at tube centres z = +-d,
+    one eighth stored, validated (sections given replace or add to it)."""
+    data = {"geometry": {"half_separation": d}, "rings": {"tube_radius": w},
+            "symmetry": {"mirrors": ["x", "y", "z"]}, **sections}
+    return scene_from_dict(data, PATH)
 
 
-@pytest.mark.parametrize("kwargs, key, words", [
-    ({"w": 0.3, "d": 0.3}, "rings.tube_radius", "tubes touch"),
-    ({"w": 0.4, "d": 0.35}, "rings.tube_radius", "tubes touch"),
-    ({"w": 0.1, "plate": True}, "plate", "pass through"),
-    ({"w": 0.1, "rod": True}, "rod", "no [rod]"),
-    ({"w": 0.1, "kind": "frame"}, "rings.tube_radius", "catenoid"),
-    ({"w": 0.1, "d": 0.667}, "geometry.half_separation", "fold"),
+@pytest.mark.parametrize("w, d, sections, key, words", [
+    (0.3, 0.3, {}, "rings.tube_radius", "tubes touch"),
+    (0.4, 0.35, {}, "rings.tube_radius", "tubes touch"),
+    (0.1, 0.6, {"plate": {"thickness": 0.008}, "symmetry": {"mirrors": ["x", "z"]}},
+     "plate", "pass through"),
+    (0.1, 0.6, {"geometry": {"kind": "ring_rod"}, "rod": {}, "symmetry": {"mirrors": []}},
+     "rings.tube_radius", "catenoid"),
+    (0.1, 0.667, {}, "geometry.half_separation", "fold"),
+    (0.0, 0.665, {}, "geometry.half_separation", "fold"),
+    (0.1, 0.6, {"symmetry": {"mirrors": ["x", "y"]}}, "symmetry.mirrors", '"z"'),
+    (0.1, 0.6, {"symmetry": {"mirrors": ["z"]}}, "symmetry.mirrors", '"x" or "y"'),
+    (0.1, 0.6, {"friction": {"exponent": "2/3"}}, "friction", "static"),
 ])
-def test_hostile_combinations(kwargs, key, words):
+def test_hostile_combinations(w, d, sections, key, words):
     with pytest.raises(SceneError) as err:
-        combination(**kwargs)
-    assert err.value.key == key and words in str(err.value)
+        data = {"geometry": {"half_separation": d}}
+        data["geometry"].update(sections.pop("geometry", {}))
+        scene(w, **{**data, **sections})
+    assert err.value.key == key and words in str(err.value), str(err.value)
 
 
 def test_allowed_combinations():
-    combination(0.0, d=0.6, plate=True)  # zero thickness: today's rings, plate allowed
-    combination(0.1, d=0.6)
+    scene(0.0, d=0.6, plate={"thickness": 0.008}, symmetry={"mirrors": ["x", "z"]})
+    s = scene(0.1, d=0.6)
+    assert s.wall.label == "tube_top" and s.domain.labels[0] == "tube_top"
+    assert s.wall.height == 0.6 and s.wall.tube_radius == 0.1
+    assert scene(0.0).wall is None  # a wire of zero thickness: no wall
     # beyond the rings' d_c but below the tubes' fold: a film exists
     d = 0.5 * (D_CRITICAL + fold(0.1).half_separation)
     assert D_CRITICAL < d < max_half_separation(0.1)
-    combination(0.1, d=d)
+    scene(0.1, d=d)
     assert max_half_separation(0.0) == pytest.approx(D_CRITICAL, abs=1e-12)

@@ -11,9 +11,8 @@ from orchestrate.physics.contact import contact_angles
 from orchestrate.physics.spb import spb_chains
 from orchestrate.physics.torus import Torus
 from orchestrate.physics.tube import tube_catenoid
-from orchestrate.physics.tube_mesh import (stretch_onto_tubes, tube_catenoid_mesh, tube_labels,
-                                           tube_walls)
-from orchestrate.physics.wall import move_on_wall
+from orchestrate.physics.tube_mesh import tube_catenoid_mesh, tube_labels, tube_walls
+from orchestrate.physics.wall import Wall
 
 W, H = 0.1, 0.6
 TORUS = Torus(W, H)
@@ -84,7 +83,28 @@ def test_tangential_motion_stays_on_the_torus_to_second_order():
     assert np.abs(np.einsum("ij,ij->i", tangential, TORUS.normal(p))).max() < 1e-18
     # the return along the normal is second order in the step (curvature up to 1/w = 10)
     assert np.linalg.norm(d - tangential, axis=1).max() < 10 * np.linalg.norm(step) ** 2
-    assert np.allclose(move_on_wall(TORUS, p, step), d)  # the rod's generic path agrees
+
+
+def test_torus_is_a_wall_of_the_protocol():
+    """Every member the SPB code, health checks and Evolver ask of a wall, with the
+    in-wall normal N = n_w x T perpendicular to both, and the unrolled SPB a circle's
+    arc length around the axis."""
+    for name in Wall.__annotations__:
+        assert hasattr(TORUS, name), name
+    for name in ("normal", "flatten", "tangential", "finish_tangents", "in_wall_normals",
+                 "normal_part", "project", "gap", "move", "unroll", "band_top"):
+        assert callable(getattr(TORUS, name)), name
+    assert not TORUS.one_sided and not TORUS.holds_axis and TORUS.axes == "xyz"
+    assert TORUS.band_top(0.1) is None and TORUS.commands == "tube.cmd"
+    phi = np.array([0.1, 0.4, 0.9])
+    p = torus_point(phi, np.full(3, 3.5))  # the side facing the axis and the neck
+    t = TORUS.finish_tangents(np.tile([0.0, 1.0, 0.0], (3, 1)), p)
+    n = TORUS.in_wall_normals(t / np.linalg.norm(t, axis=1)[:, None], p)
+    assert np.allclose(np.linalg.norm(n, axis=1), 1.0)
+    assert np.abs(np.einsum("ij,ij->i", n, TORUS.normal(p))).max() < 1e-15
+    assert np.allclose(TORUS.normal_part(TORUS.normal(p), p), 1.0)
+    flat = TORUS.unroll(p)
+    assert np.allclose(flat[:, 0], phi) and np.allclose(flat[:, 1], flat[0, 1])
 
 
 def test_degenerate_points_and_tori_are_refused():
@@ -148,14 +168,3 @@ def test_film_meeting_a_tilted_tube_obliquely_has_the_tilt_as_contact_angle(tilt
     e_r = mesh.points[c.chain.vertices, :2] / r_c
     pull_rz = np.stack([np.einsum("ij,ij->i", pull[:, :2], e_r), pull[:, 2]], axis=1)
     assert (pull_rz @ along > 0.99 * np.linalg.norm(along)).all()
-
-
-def test_stretched_start_lies_on_the_new_tubes():
-    """A start beyond the exact film's separation: scaled in z, its SPB on the new tubes."""
-    shape = tube_catenoid(0.6, 0.1)
-    for mirrors in (frozenset("xyz"), frozenset("xy")):
-        mesh = stretch_onto_tubes(tube_catenoid_mesh(shape, mirrors, 0.05), 0.64, 0.1, mirrors)
-        for wall in tube_walls(0.64, 0.1, mirrors):
-            on = mesh.on_constraint(wall.label)
-            assert np.abs(wall.level(mesh.points[on])).max() < 1e-14
-            assert wall.gap(mesh.points).min() > -1e-14

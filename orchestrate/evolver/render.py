@@ -85,7 +85,9 @@ def datafile_context(scene: Scene, mesh: Mesh, zring: float, start: str) -> dict
     """Template values for ``scene``'s film with rings at ``z = +-zring`` (in R)."""
     mirrors = sorted(scene.symmetry.mirrors)
     fraction = {0: "all", 1: "one half", 2: "one quarter", 3: "one eighth"}[len(mirrors)]
-    rings = ["ring_top"] if "z" in mirrors or scene.rod is not None else ["ring_top", "ring_bottom"]
+    tubes = scene.rings is not None and scene.rings.thick  # the rings are tubes: no wire
+    rings = [] if tubes else ["ring_top"] if "z" in mirrors or scene.rod is not None \
+        else ["ring_top", "ring_bottom"]
     if scene.friction is not None:
         law = scene.friction.law
         rule = (f"v = v0 cos(Psi)^(1/n), n = {law.exponent}" if isinstance(law, PowerLaw) else
@@ -94,6 +96,9 @@ def datafile_context(scene: Scene, mesh: Mesh, zring: float, start: str) -> dict
                "the orchestrator fixes its vertices while the film relaxes")
     elif scene.rod is not None:
         spb = "held fixed (static solve)"
+    elif tubes:
+        spb = ("slides freely on the wire's surface (static solve: the film meets it at "
+               "Psi = pi/2)")
     elif scene.frame is not None:
         spb = "the frame's contour, a fixed wire (static solve: the film meets it at Psi < pi/2)"
     else:
@@ -104,7 +109,8 @@ def datafile_context(scene: Scene, mesh: Mesh, zring: float, start: str) -> dict
             "thickness": repr(float(scene.plate.thickness)) if scene.plate else "0",
             "labels": list(mesh.labels), "rings": rings,
             "rod_radius": repr(float(scene.rod.radius)) if scene.rod else "0",
-            "rod_offset": repr(float(scene.rod.offset)) if scene.rod else "0"}
+            "rod_offset": repr(float(scene.rod.offset)) if scene.rod else "0",
+            "tube_radius": repr(float(scene.rings.tube_radius)) if tubes else "0"}
 
 
 def _comment(text: str) -> str:

@@ -24,7 +24,7 @@ import numpy as np
 from orchestrate.physics.catenoid import Catenoid
 
 #: Level-set constraints a film datafile may declare, in declaration order.
-CONSTRAINTS = ("plate", "rod", "mirror_x", "mirror_y", "mirror_z")
+CONSTRAINTS = ("plate", "rod", "tube_top", "mirror_x", "mirror_y", "mirror_z")
 #: Parametric boundaries (the rings); index 0 means "on no ring".
 RINGS = ("", "ring_top", "ring_bottom")
 #: Unit normal of each mirror plane.
@@ -230,6 +230,7 @@ class Domain:
     mirrors: frozenset[str]
     plate_half_thickness: float | None = None
     rod: bool = False  # the film meets a rod (constraint ``rod``) instead of a plate
+    tube: bool = False  # the film meets the top ring's wire, a torus (``tube_top``)
 
     @property
     def labels(self) -> tuple[str, ...]:
@@ -239,6 +240,8 @@ class Domain:
             need.add("plate")
         if self.rod:
             need.add("rod")
+        if self.tube:
+            need.add("tube_top")
         return tuple(c for c in CONSTRAINTS if c in need)
 
     def arc(self, radius: float) -> tuple[float, float, str, str]:

@@ -6,20 +6,19 @@ surface, the torus ``(sqrt(x^2 + y^2) - R)^2 + (z - h)^2 = w^2``, is the constra
 ``label`` of the datafile on which the film's SPB vertices lie. The film is outside
 the wire.
 
-The interface is :class:`orchestrate.physics.wall.Plane`'s and ``Cylinder``'s (what the
-SPB code asks of a wall: ``label``, ``axes``, ``normal``, ``flatten``, ``tangential``,
-``project``, ``gap``), plus :meth:`Torus.move` (an SPB step in the wall's tangent plane,
-back onto the wall) and the curvature a Hessian's boundary term needs. Per point ``p``
-the wire's core point is ``c(p) = (R x/rho, R y/rho, h)`` (``rho = sqrt(x^2 + y^2)``), the
-nearest point of the centre circle; the outward unit normal is ``n = (p - c)/|p - c|``,
-the nearest point of the torus ``c + w n``, the signed distance ``|p - c| - w``. Both are
-undefined on the axis (``rho = 0``) and on the centre circle (``p = c``): such points
-raise ``ValueError``. Lab frame, lengths in ``R``.
+It is a wall of :mod:`orchestrate.physics.wall` (the :class:`~orchestrate.physics.wall.Wall`
+protocol, the tangent-plane geometry of :class:`~orchestrate.physics.wall.CurvedWall`),
+plus the curvature a Hessian's boundary term needs and the datafile's level function.
+Per point ``p`` the wire's core point is ``c(p) = (R x/rho, R y/rho, h)`` (``rho =
+sqrt(x^2 + y^2)``), the nearest point of the centre circle; the outward unit normal is
+``n = (p - c)/|p - c|``, the nearest point of the torus ``c + w n``, the signed distance
+``|p - c| - w``. Both are undefined on the axis (``rho = 0``) and on the centre circle
+(``p = c``): such points raise ``ValueError``. Lab frame, lengths in ``R``.
 
-Contact angle and motion: :func:`orchestrate.physics.contact.contact_angles` takes any
-wall with ``normal``/``flatten``/``tangential``: with ``n_w`` this normal, the SPB's
-in-wall normal is ``N = n_w x T`` and ``cos Psi = F.N / |(F.N, F.n_w)|`` from the area
-gradient ``F`` at each SPB vertex, as on the rod.
+Contact angle and motion (as on the rod): with ``n_w`` this normal, the SPB's in-wall
+normal is ``N = n_w x T`` and ``cos Psi = F.N / |(F.N, F.n_w)|`` from the area gradient
+``F`` at each SPB vertex (:mod:`orchestrate.physics.contact`); an SPB step is taken in
+the tangent plane and put back on the torus along its normal.
 """
 
 from __future__ import annotations
@@ -28,9 +27,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from orchestrate.physics.wall import CurvedWall
+
 
 @dataclass(frozen=True)
-class Torus:
+class Torus(CurvedWall):
     """The surface of a wire of radius ``tube_radius`` around the circle of radius
     ``ring_radius`` in the plane ``z = height`` (R); the film is outside the wire."""
 
@@ -40,6 +41,11 @@ class Torus:
     label: str = "tube_top"
     #: coordinates an SPB move changes: all three (the torus is curved every way)
     axes: str = "xyz"
+    #: the film may not cross the wire, but no one-sided constraint holds it off: a
+    #: vertex a hair inside is contact, down to ``health.penetration_tol``
+    one_sided: bool = False
+    holds_axis: bool = False  # the ring axis does not lie in the torus
+    commands: str = "tube.cmd"
 
     def __post_init__(self) -> None:
         if not (0 < self.tube_radius < self.ring_radius):
@@ -70,16 +76,6 @@ class Torus:
         d, r = self._offset(points)
         return d / r[:, None]
 
-    def flatten(self, points: np.ndarray) -> np.ndarray:
-        """The points themselves: tangents are differenced in 3D, then made tangential."""
-        return np.array(points, float)
-
-    def tangential(self, vectors: np.ndarray, points: np.ndarray) -> np.ndarray:
-        """``vectors`` at ``points`` with their component along the normal removed."""
-        n = self.normal(points)
-        v = np.array(vectors, float)
-        return v - np.einsum("ij,ij->i", v, n)[:, None] * n
-
     def project(self, points: np.ndarray) -> np.ndarray:
         """The nearest point of the torus to each point (along the normal)."""
         d, r = self._offset(points)
@@ -89,12 +85,21 @@ class Torus:
         """Signed distance from the torus, positive outside the wire (R)."""
         return self._offset(points)[1] - self.tube_radius
 
-    def move(self, points: np.ndarray, displacement: np.ndarray) -> np.ndarray:
-        """Displacements that take ``points`` (on the torus) by ``displacement``'s tangential
-        part and back onto the torus along its normal (a curvature correction of second
-        order in the step)."""
-        p = np.asarray(points, float)
-        return self.project(p + self.tangential(displacement, p)) - p
+    def unroll(self, points: np.ndarray) -> np.ndarray:
+        """SPB points in two torus coordinates ``(R phi, w theta)``: ``phi`` the angle
+        around the axis, ``theta`` around the wire's cross-section from the direction
+        facing the axis (the film's contacts lie near ``theta = 0``, far from the cut at
+        ``+-pi`` on the wire's outer side); for the self-intersection check."""
+        p = np.atleast_2d(np.asarray(points, float))
+        rho = np.hypot(p[:, 0], p[:, 1])
+        phi = np.arctan2(p[:, 1], p[:, 0])
+        theta = np.arctan2(p[:, 2] - self.height, self.ring_radius - rho)
+        return np.stack([self.ring_radius * phi, self.tube_radius * theta], axis=1)
+
+    def band_top(self, band: float) -> float | None:
+        """None: no band of finer edges near the wire (its SPB is resolved by
+        ``mesh.edge_max``)."""
+        return None
 
     def meridian_curvature(self) -> float:
         """Normal curvature of the torus along its cross-section circle: ``1/w`` (1/R),

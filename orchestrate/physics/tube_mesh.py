@@ -4,7 +4,10 @@ Rows run along the meridian of the exact free film (:mod:`orchestrate.physics.tu
 equal arc length, from the neck (``z = 0``, on ``mirror_z``) or from the bottom SPB to
 the top SPB (the last row, on constraint ``tube_top``; the first, without the mirror
 ``z``, on ``tube_bottom``); columns in the angle around the axis over the arc that the
-mirrors leave (:meth:`orchestrate.physics.mesh.Domain.arc`). Facet normals point away
+mirrors leave (:meth:`orchestrate.physics.mesh.Domain.arc`). A scene stores the film
+above the mirror ``z = 0`` and within ``x = 0`` or ``y = 0`` (one tube, an SPB with ends:
+the catenoid kind's checks, :mod:`orchestrate.scene.kinds`); the other mirror sets are
+for tests of closed SPBs. Facet normals point away
 from the axis, as on the catenoid's mesh, so that the SPB's in-wall normal ``n_w x T``
 points the way it does there. No vertex is fixed: the film has no wire of zero
 thickness, only the tubes, on which its SPBs slide. Lengths in ``R``.
@@ -26,9 +29,11 @@ TUBE_LABELS = ("tube_top", "tube_bottom")
 
 def tube_labels(mirrors: frozenset[str]) -> tuple[str, ...]:
     """The constraints a film between the tubes declares, in datafile order: the tubes
-    (only the top one with the mirror ``z``), then the mirror planes."""
-    tubes = TUBE_LABELS[:1] if "z" in mirrors else TUBE_LABELS
-    return tubes + Domain(frozenset(mirrors)).labels
+    (only the top one with the mirror ``z``: then the scene's
+    :attr:`~orchestrate.physics.mesh.Domain.labels`), then the mirror planes."""
+    if "z" in mirrors:
+        return Domain(frozenset(mirrors), tube=True).labels
+    return TUBE_LABELS + Domain(frozenset(mirrors)).labels
 
 
 def tube_walls(half_separation: float, tube_radius: float,
@@ -103,26 +108,3 @@ def tube_catenoid_mesh(shape: TubeCatenoid, mirrors: frozenset[str], edge: float
     return Mesh(points=np.array(points, float), faces=np.array(faces, int), labels=labels,
                 on=np.array(on, bool).reshape(n, len(labels)), ring=np.zeros(n, int),
                 param=np.full(n, math.nan), fixed=np.zeros(n, bool))
-
-
-def stretch_onto_tubes(mesh: Mesh, half_separation: float, tube_radius: float,
-                       mirrors: frozenset[str]) -> Mesh:
-    """``mesh`` scaled in ``z`` so that its SPB rows reach tubes at ``z = +-half_separation``,
-    then its SPB vertices projected onto them: a start beyond the fold (where no exact
-    film exists) or off the exact separation. Returns a new mesh."""
-    p = mesh.points.copy()
-    walls = tube_walls(half_separation, tube_radius, frozenset(mirrors))
-    p[:, 2] *= half_separation / _centre_height(mesh, tube_radius)
-    for wall in walls:
-        on = mesh.on_constraint(wall.label)
-        p[on] = wall.project(p[on])
-    return Mesh(points=p, faces=mesh.faces.copy(), labels=mesh.labels, on=mesh.on.copy(),
-                ring=mesh.ring.copy(), param=mesh.param.copy(), fixed=mesh.fixed.copy())
-
-
-def _centre_height(mesh: Mesh, tube_radius: float) -> float:
-    """The height of the top tube's centre circle that ``mesh``'s SPB row lies on (R)."""
-    top = mesh.points[mesh.on_constraint("tube_top")]
-    rho = np.hypot(top[:, 0], top[:, 1])
-    # on the torus: (rho - 1)^2 + (z - h)^2 = w^2, contact below the centre
-    return float(np.mean(top[:, 2] + np.sqrt(np.maximum(tube_radius ** 2 - (rho - 1.0) ** 2, 0.0))))

@@ -1,12 +1,15 @@
 """Walls: the solid surfaces a film meets along its surface Plateau borders (SPBs).
 
 A wall is a constraint surface of the datafile (named by :attr:`label`) on which the
-SPB vertices lie. Two kinds:
+SPB vertices lie. Here:
 
 * :class:`Plane` ``y = offset`` (the glass plate's face ``y = t/2``; label ``plate``),
   with the film on ``y > offset``;
 * :class:`Cylinder` ``(x - offset)^2 + y^2 = radius^2`` (a rod parallel to the axis
-  ``z``, displaced by ``offset`` along ``x``; label ``rod``), with the film outside.
+  ``z``, displaced by ``offset`` along ``x``; label ``rod``), with the film outside;
+* the curved walls built on :class:`CurvedWall` elsewhere: the torus of a ring of wire
+  of finite thickness (:mod:`orchestrate.physics.torus`) and the tube around a closed
+  space curve (:mod:`orchestrate.physics.curve_tube`).
 
 What the SPB code needs of a wall, per point on it: the unit normal ``n_w`` pointing
 into the film's side; the projection of a nearby point onto the wall; the signed
@@ -128,8 +131,44 @@ class Plane:
         return self.offset + band
 
 
+class CurvedWall:
+    """What every curved wall (the rod, a torus, a tube around a curve) does the same way,
+    given its own ``normal`` and ``project``: tangents differenced in 3D and made
+    tangential, the SPB's in-wall normal ``N = n_w x T``, the force's part along ``n_w``,
+    and a step taken in the tangent plane and put back on the wall (the curvature
+    correction is second order in the step)."""
+
+    def flatten(self, points: np.ndarray) -> np.ndarray:
+        """The points themselves: tangents are differenced in 3D, then made tangential."""
+        return np.array(points, float)
+
+    def tangential(self, vectors: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """``vectors`` at ``points`` with their component along the normal removed."""
+        n = self.normal(points)
+        v = np.array(vectors, float)
+        return v - np.einsum("ij,ij->i", v, n)[:, None] * n
+
+    def finish_tangents(self, t: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """Tangents differenced in 3D, made tangential to the wall."""
+        return self.tangential(t, points)
+
+    def in_wall_normals(self, t: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """``N = n_w x T``: unit normals of the SPB within the wall's surface."""
+        return _unit(np.cross(self.normal(points), t))
+
+    def normal_part(self, force: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """The component of ``force`` along the wall's normal at each point."""
+        return np.einsum("ij,ij->i", force, self.normal(points))
+
+    def move(self, points: np.ndarray, displacement: np.ndarray) -> np.ndarray:
+        """The tangential step projected back onto the surface (the curvature correction
+        is second order in the step)."""
+        p = np.asarray(points, float)
+        return self.project(p + self.tangential(displacement, p)) - p
+
+
 @dataclass(frozen=True)
-class Cylinder:
+class Cylinder(CurvedWall):
     """The rod ``(x - offset)^2 + y^2 = radius^2`` (R), axis parallel to ``z``; the film
     is outside it."""
 
@@ -152,15 +191,6 @@ class Cylinder:
         d, r = self._radial(points)
         return d / r[:, None]
 
-    def flatten(self, points: np.ndarray) -> np.ndarray:
-        """The points themselves: tangents are differenced in 3D, then made tangential."""
-        return np.array(points, float)
-
-    def tangential(self, vectors: np.ndarray, points: np.ndarray) -> np.ndarray:
-        n = self.normal(points)
-        v = np.array(vectors, float)
-        return v - np.einsum("ij,ij->i", v, n)[:, None] * n
-
     def project(self, points: np.ndarray) -> np.ndarray:
         """The nearest points on the cylinder (same ``z``, same azimuth)."""
         d, r = self._radial(points)
@@ -171,22 +201,6 @@ class Cylinder:
 
     def gap(self, points: np.ndarray) -> np.ndarray:
         return self._radial(points)[1] - self.radius
-
-    def finish_tangents(self, t: np.ndarray, points: np.ndarray) -> np.ndarray:
-        """Tangents differenced in 3D, made tangential to the cylinder."""
-        return self.tangential(t, points)
-
-    def in_wall_normals(self, t: np.ndarray, points: np.ndarray) -> np.ndarray:
-        """``N = e_r x T``: unit normals of the SPB within the cylinder's surface."""
-        return _unit(np.cross(self.normal(points), t))
-
-    def normal_part(self, force: np.ndarray, points: np.ndarray) -> np.ndarray:
-        return np.einsum("ij,ij->i", force, self.normal(points))
-
-    def move(self, points: np.ndarray, displacement: np.ndarray) -> np.ndarray:
-        """The tangential step projected radially back onto the surface (the
-        curvature correction is second order in the step)."""
-        return self.project(points + self.tangential(displacement, points)) - points
 
     def unroll(self, points: np.ndarray) -> np.ndarray:
         """SPB points unrolled from the cylinder: ``(arc, z)``."""

@@ -69,7 +69,8 @@ def read_geometry(surface: Surface, keys: dict[str, str]) -> dict[str, float]:
 
 #: What each geometry PARAMETER may be, and why (the scene key's own range).
 PARAMETER_RANGES = {"thick": ((0.0, 0.5), "a plate thickness in [0, 0.5) R"),
-                    "zring": ((0.0, 10.0), "a ring half-separation in (0, 10) R")}
+                    "zring": ((0.0, 10.0), "a ring half-separation in (0, 10) R"),
+                    "tuber": ((0.0, 1.0), "a wire (tube) radius in (0, 1) R")}
 
 
 def adopt_datafile(scene: Scene, values: dict[str, float], text: str, source: str,

@@ -13,8 +13,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from orchestrate.physics.catenoid import catenoid
+from orchestrate.physics.catenoid import D_CRITICAL, catenoid
 from orchestrate.physics.ring_rod import existence_limit, exists
+from orchestrate.scene.rings import max_half_separation
 from orchestrate.scene.sections import GEOMETRY_KINDS, Scene, SceneError
 
 
@@ -30,9 +31,14 @@ class Kind:
 
 
 def _catenoid(s: Scene) -> None:
-    """A hemicatenoid must start with its neck wider than the pinch radius; an exact
-    catenoid start needs the plate that holds its SPB."""
+    """A catenoid exists at the half-separation (up to the fold of its rings, of zero or
+    finite thickness); a hemicatenoid must start with its neck wider than the pinch
+    radius; an exact catenoid start needs the plate that holds its SPB."""
     p = s.path
+    if s.rings is not None and s.rings.thick:
+        _tubes(s)
+    else:
+        _within_fold(s, D_CRITICAL, "rings of wire of zero thickness")
     if s.dynamic and s.plate is not None:
         neck = catenoid(s.geometry.half_separation, s.geometry.branch).neck_radius
         if s.stop.pinch_radius >= neck:
@@ -40,6 +46,48 @@ def _catenoid(s: Scene) -> None:
                                                      f"{neck:.4f} R", s.stop.pinch_radius)
     if s.geometry.start == "exact_catenoid" and s.plate is None:
         _exact_start_refused(s)
+
+
+def _within_fold(s: Scene, d_max: float, what: str) -> None:
+    if s.geometry.half_separation > d_max:
+        raise SceneError(s.path, "geometry.half_separation", f"at most {d_max:.7f}, the "
+                         f"fold d_c of the film between {what} (no film spans them beyond "
+                         "it)", s.geometry.half_separation)
+
+
+def _tubes(s: Scene) -> None:
+    """Rings of wire of finite thickness (``[rings] tube_radius = w > 0``): the tubes
+    apart (``w < d``), a free film between them (``d <= d_c(w)``), nothing through the
+    wire (no plate, no rod), the film stored above the mirror z = 0 (one tube carries
+    its SPB) and within x = 0 or y = 0 (an SPB with ends), and a static solve."""
+    p, w, d = s.path, s.rings.tube_radius, s.geometry.half_separation
+    if w >= d:
+        raise SceneError(p, "rings.tube_radius", f"less than geometry.half_separation = "
+                         f"{d:g} (the tubes' centre circles are 2d apart: at w >= d the "
+                         "tubes touch)", w)
+    _within_fold(s, max_half_separation(w), f"tubes of radius w = {w:g}")
+    if s.plate is not None:
+        raise SceneError(p, "plate", "no [plate] with [rings] tube_radius > 0 (the plate "
+                         "y = 0 would pass through both wires)")
+    mirrors = set(s.symmetry.mirrors)
+    if "z" not in mirrors or not mirrors & {"x", "y"}:
+        raise SceneError(p, "symmetry.mirrors", 'a list holding "z" and "x" or "y" with '
+                         "[rings] tube_radius > 0 (the film is stored above z = 0, on one "
+                         "tube, and its SPB ends on a mirror)", list(s.symmetry.mirrors))
+    if s.friction is not None:
+        raise SceneError(p, "friction", "no [friction] with [rings] tube_radius > 0 (the "
+                         "film between tubes is a static solve: its SPB slides freely)")
+    if s.geometry.start == "exact_catenoid":
+        raise SceneError(p, "geometry.start", '"relaxed" with [rings] tube_radius > 0 (the '
+                         "exact free film is the start)", s.geometry.start)
+
+
+def _no_tubes(s: Scene) -> None:
+    """Only the catenoid's rings may be tubes."""
+    if s.rings is not None and s.rings.thick:
+        raise SceneError(s.path, "rings.tube_radius", '0 unless geometry.kind = "catenoid" '
+                         "(the tubes are the catenoid's two coaxial rings)",
+                         s.rings.tube_radius)
 
 
 def _exact_start_refused(s: Scene) -> None:
@@ -53,6 +101,8 @@ def _ring_rod(s: Scene) -> None:
     """No [plate] (the rod is the wall); the mirrors the rod allows; the rod inside the
     ring; no stretch; a film that exists between the SPB and the ring."""
     p, g = s.path, s.geometry
+    _no_tubes(s)
+    _within_fold(s, D_CRITICAL, "rings of wire of zero thickness")
     if s.geometry.start == "exact_catenoid":
         _exact_start_refused(s)
     if s.plate is not None:
@@ -82,6 +132,8 @@ def _ring_rod(s: Scene) -> None:
 def _frame(s: Scene) -> None:
     """One source of the contour, a [plate], no [friction], the mirrors a frame allows."""
     p, f = s.path, s.frame
+    _no_tubes(s)
+    _within_fold(s, D_CRITICAL, "rings of wire of zero thickness")
     if s.geometry.start == "exact_catenoid":
         _exact_start_refused(s)
     if bool(f.run) == bool(f.contour):
@@ -104,7 +156,7 @@ def _frame(s: Scene) -> None:
 
 KINDS: dict[str, Kind] = {k.name: k for k in (
     Kind("catenoid", "", lambda s: "hemicatenoid.fe.j2" if s.plate is not None
-         else "catenoid.fe.j2", _catenoid),
+         else "tube_catenoid.fe.j2" if s.wall is not None else "catenoid.fe.j2", _catenoid),
     Kind("ring_rod", "rod", lambda s: "ring_rod.fe.j2", _ring_rod),
     Kind("frame", "frame", lambda s: "hemicatenoid.fe.j2", _frame),
 )}

@@ -16,7 +16,7 @@ import math
 import unicodedata
 from pathlib import Path
 
-from orchestrate.physics.catenoid import catenoid
+from orchestrate.physics.catenoid import D_CRITICAL, catenoid
 from orchestrate.physics.mesh import catenoid_mesh_size
 from orchestrate.scene.sections import Scene, SceneError
 
@@ -58,9 +58,15 @@ def check_name(path: Path | str, key: str, name: object, limit: int = NAME_BYTES
         raise SceneError(path, key, f"{rule} ({why})", name)
 
 
+def _shape(scene: Scene):
+    """The exact catenoid the size estimate stands on (between tubes, whose films reach
+    beyond the rings' d_c, the critical one: their size differs by a few per cent)."""
+    return catenoid(min(scene.geometry.half_separation, D_CRITICAL), scene.geometry.branch)
+
+
 def stored_area(scene: Scene) -> float:
     """Area of the stored part of the initial film (R^2), from the exact catenoid."""
-    shape = catenoid(scene.geometry.half_separation, scene.geometry.branch)
+    shape = _shape(scene)
     whole = shape.area_norm * (math.pi if scene.plate is not None else 2 * math.pi)
     return whole / 2 ** len(scene.symmetry.mirrors)
 
@@ -71,7 +77,7 @@ def estimate_vertices(scene: Scene) -> tuple[int, int]:
     ``A``; near the SPB (a band ``mesh.spb_band`` high along an SPB about as long as
     the ring's half-separation plus the neck) edges go down to ``mesh.spb_edge_max``."""
     g, m = scene.geometry, scene.mesh
-    shape = catenoid(g.half_separation, g.branch)
+    shape = _shape(scene)
     initial = catenoid_mesh_size(shape, scene.domain, m.edge, m.z_grading)
     area = stored_area(scene)
     during = 4 * area / m.edge_max ** 2

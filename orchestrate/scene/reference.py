@@ -32,14 +32,17 @@ TOP_MEANING = {
               f"the scene does not give: {', '.join(repr(p) for p in PRESETS)} (table below)",
     "template": "the Jinja template in templates/ the starting .fe is rendered from. "
                 "Default: by geometry (catenoid.fe.j2, hemicatenoid.fe.j2 with a [plate], "
-                "ring_rod.fe.j2)",
+                "tube_catenoid.fe.j2 with [rings] tube_radius > 0, ring_rod.fe.j2)",
     "datafile": "an Evolver datafile to start from instead of the rendered one (relative "
-                "to the scene file); its PARAMETERs thick and zring replace plate.thickness "
-                "and geometry.half_separation",
+                "to the scene file); its PARAMETERs thick, zring and tuber replace "
+                "plate.thickness, geometry.half_separation and rings.tube_radius",
 }
 #: Sections whose presence is an effect (absent: not simulated).
 OPTIONAL = {"plate": "its presence makes a hemicatenoid (the wall: the plane y = t/2)",
             "rod": "the wall of a ring_rod film (the cylinder)",
+            "rings": "with tube_radius > 0, the catenoid's rings are wires of finite "
+                     "thickness (tori) and the wall is the top tube (a static solve, "
+                     "stored above the mirror z = 0)",
             "frame": "the contour of a fixed frame (geometry.kind = \"frame\")",
             "friction": "its presence makes the run dynamic (without it: a static solve)"}
 

@@ -28,6 +28,7 @@ from analysis.kernel.friction import (MAX_EXPONENT, MIN_EXPONENT, FrictionLaw, P
 from orchestrate.physics.mesh import Domain
 from orchestrate.physics.wall import Cylinder, Plane, Wall
 from orchestrate.scene.fields import SceneError, _f, _nonneg, _positive, _within
+from orchestrate.scene.rings import Rings
 from orchestrate.scene.separation import Separation
 
 __all__ = ["SceneError", "SECTIONS", "TOP_KEYS", "Scene", "Separation"]
@@ -49,10 +50,12 @@ class Geometry:
     ring_radius: float = _f(1.0, "a number in [1e-9, 1e9] (R, in your length unit; in "
                                  "metres when friction gives gamma, eta, prefactor)",
                             _within(1e-9, 1e9))
-    half_separation: float = _f(0.65, f"a number in [0.05, {D_CRITICAL:.6f}] (d/R of the "
-                                      "initial catenoid; below 0.05 R the film is a band "
-                                      "too narrow to mesh, above d_c there is no catenoid)",
-                                lambda d: 0.05 <= d <= D_CRITICAL)
+    half_separation: float = _f(0.65, f"a number in [0.05, d_c] (d/R of the initial "
+                                      "catenoid; below 0.05 R the film is a band too narrow "
+                                      "to mesh, above d_c there is no catenoid: d_c = "
+                                      f"{D_CRITICAL:.6f} for rings of wire of zero thickness, "
+                                      "the fold d_c(w) for [rings] tube_radius = w)",
+                                lambda d: 0.05 <= d < 1)
     branch: str = _f("stable", '"stable" or "unstable"', lambda s: s in ("stable", "unstable"))
     start: str = _f("relaxed", '"relaxed" (the film in equilibrium with the plate, its SPB '
                                'sliding freely: Psi = pi/2) or "exact_catenoid" (the exact '
@@ -79,7 +82,7 @@ class Rod:
     spb_height: float = _f(0.1, "a number (s0/R): the SPB's height on the rod at the start "
                                 "(below geometry.ring_height)", math.isfinite)
 
-    def wall(self) -> Wall:
+    def wall(self, half_separation: float) -> Wall:
         """The rod's surface, which carries the SPB."""
         return Cylinder(self.radius, self.offset)
 
@@ -90,7 +93,7 @@ class Plate:
 
     thickness: float = _f(0.008, "a number in [0, 0.5) (t/R)", lambda t: 0 <= t < 0.5)
 
-    def wall(self) -> Wall:
+    def wall(self, half_separation: float) -> Wall:
         """The plate's face ``y = t/2``, which carries the SPB."""
         return Plane(self.thickness / 2)
 
@@ -341,6 +344,7 @@ class Scene:
     geometry: Geometry = field(default_factory=Geometry)
     plate: Plate | None = None
     rod: Rod | None = None
+    rings: Rings | None = None
     frame: Frame | None = None
     symmetry: Symmetry = field(default_factory=Symmetry)
     stretch: Stretch = field(default_factory=Stretch)
@@ -360,9 +364,10 @@ class Scene:
     @property
     def wall(self) -> Wall | None:
         """The wall the SPB lies on (the declared section of :data:`WALL_SECTIONS`: the
-        plate's face, the rod), or None."""
-        declared = [getattr(self, k) for k in WALL_SECTIONS if getattr(self, k) is not None]
-        return declared[0].wall() if declared else None
+        plate's face, the rod, the rings' tube), or None."""
+        walls = [w for k in WALL_SECTIONS if getattr(self, k) is not None
+                 for w in [getattr(self, k).wall(self.geometry.half_separation)] if w]
+        return walls[0] if walls else None
 
     @property
     def plate_half_thickness(self) -> float | None:
@@ -373,7 +378,7 @@ class Scene:
     def domain(self) -> Domain:
         """The meshed part of the film: the mirrors and the plate of this scene."""
         return Domain(frozenset(self.symmetry.mirrors), self.plate_half_thickness,
-                      rod=self.rod is not None)
+                      rod=self.rod is not None, tube=self.rings is not None and self.rings.thick)
 
     @property
     def zip_width(self) -> float:
@@ -392,10 +397,12 @@ class Scene:
         return self.geometry.ring_radius / self.v0 if self.dynamic else 1.0
 
 
-#: The sections that declare a wall (each has a ``wall()``); a scene declares one at most.
-WALL_SECTIONS = ("plate", "rod")
+#: The sections that may declare a wall (each has a ``wall(half_separation)``, None
+#: when it declares none); a scene declares one at most.
+WALL_SECTIONS = ("plate", "rod", "rings")
 
-SECTIONS = {"geometry": Geometry, "plate": Plate, "rod": Rod, "frame": Frame, "symmetry": Symmetry, "stretch": Stretch,
-            "friction": Friction, "mesh": MeshSpec, "time": TimeStepping, "relax": Relax,
-            "stop": Stop, "health": HealthChecks, "separation": Separation, "output": Output}
+SECTIONS = {"geometry": Geometry, "plate": Plate, "rod": Rod, "rings": Rings, "frame": Frame,
+            "symmetry": Symmetry, "stretch": Stretch, "friction": Friction, "mesh": MeshSpec,
+            "time": TimeStepping, "relax": Relax, "stop": Stop, "health": HealthChecks,
+            "separation": Separation, "output": Output}
 TOP_KEYS = {"name": str, "description": str, "template": str, "datafile": str, "preset": str}

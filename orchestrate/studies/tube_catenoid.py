@@ -1,23 +1,27 @@
-"""The film between two rings of wire of finite thickness (tori) in Evolver against the
-exact free film (:mod:`orchestrate.physics.tube`): neck radius, area, contact angle and
-lowest Hessian eigenvalue with their convergence in the edge length, and the critical
-separation from the Hessian against the fold of the exact family.
+"""The film between two rings of wire of finite thickness (tori), solved by the static
+catenoid system (``[rings] tube_radius``), against the exact free film
+(:mod:`orchestrate.physics.tube`): neck radius, area, contact angle and lowest Hessian
+eigenvalue with their convergence in the edge length, and the critical separation from
+the Hessian against the fold of the exact family.
 
 Usage: ``python -m orchestrate.studies.tube_catenoid [--out runs/tube_catenoid]
-[--edges 0.1 0.05 0.025] [--cases 0.6:0.1 0.5:0.05 0.65:0.02] [--critical 0.05 0.2]
-[--critical-edges 0.1 0.05 0.025] [--tol 1e-6]`` (about 30 CPU seconds at the defaults).
-Each mesh level doubles the previous one's rows and columns exactly (the first from
-the first edge given), one eighth of the film (mirrors x, y, z). The critical
-separation is bisected on "the relaxation converges and the lowest eigenvalue is
-positive", starting beyond the exact fold from the fold's film scaled in z onto the
-tubes (:func:`orchestrate.physics.tube_mesh.stretch_onto_tubes`).
+[--edges 0.1 0.05 0.025] [--cases 0.6:0.1 0.5:0.05 0.65:0.02 0.65:0.3] [--critical 0.05 0.2]
+[--critical-edges 0.1 0.05 0.025] [--tol 1e-6]`` (``make tube-catenoid``). One eighth of
+the film (mirrors x, y, z); each mesh level doubles the previous one's rows and columns
+exactly (the first from the first edge given), so the levels are refinements of one
+mesh. Each film is a scene of the catenoid system relaxed by its static solve
+(:func:`orchestrate.systems.catenoid.relax_static`, plain Newton sweeps to 1e-9) from a
+datafile of that mesh. The critical separation is bisected on "the relaxation converges
+and the lowest eigenvalue is positive"; beyond the exact fold the start is the fold's
+film stretched in ``z`` (``stretch.factor``, which moves the tubes with it), where no
+film exists and the relaxation does not converge.
 
-Writes ``summary.json``: ``convergence`` (per case and level: vertices, neck radius and
-its error, area error, max |cos Psi|, eigenvalue and its error against the
-Sturm-Liouville eigenvalue of :func:`orchestrate.physics.tube.lowest_eigenvalue`, and
-the observed orders between levels) and ``critical`` (per tube radius and edge: the
-bracket, ``d_critical``, the exact fold, the eigenvalue at the bracket's stable end) with
-``critical_orders`` (the observed orders of its error per tube radius).
+Writes ``summary.json``: ``convergence`` (one row per case and level: vertices, neck
+radius and its error, area error, max ``|cos Psi|``, eigenvalue and its error against
+the exact second variation's, :func:`orchestrate.physics.tube.lowest_eigenvalue`),
+``orders`` (the observed orders between levels, per case, as text), ``critical`` (per
+tube radius and level: the bracket, ``d_critical``, the exact fold, its error, the
+eigenvalue at the bracket's stable end) and ``critical_orders`` (per tube radius).
 """
 
 from __future__ import annotations
@@ -25,19 +29,56 @@ from __future__ import annotations
 import argparse
 import logging
 import math
+import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 from analysis import runformat as fmt
+from orchestrate.evolver.driver import EvolverError
+from orchestrate.evolver.render import render_scene
 from orchestrate.files import write_json
 from orchestrate.paths import RUNS
+from orchestrate.physics.spb import SpbError
 from orchestrate.physics.tube import fold, lowest_eigenvalue, tube_catenoid
-from orchestrate.physics.tube_mesh import mesh_counts
-from orchestrate.studies.tube_static import TubeSolve, solve
+from orchestrate.physics.tube_mesh import mesh_counts, tube_catenoid_mesh
+from orchestrate.scene import scene_from_dict
+from orchestrate.systems.catenoid import relax_static
 
 log = logging.getLogger(__name__)
 
 EIGHTH = frozenset("xyz")
+
+
+def solve(d: float, w: float, counts: tuple[int, int], start: float | None = None,
+          workdir: Path | None = None) -> dict:
+    """The eighth film between tubes of radius ``w`` at tube centres ``z = +-d`` (R),
+    meshed with ``counts`` (rows, columns) on the exact free film at ``start`` (default
+    ``d``) and stretched onto ``d``, relaxed by the catenoid system's static solve."""
+    start = d if start is None else start
+    data = {"geometry": {"half_separation": start}, "rings": {"tube_radius": w},
+            "symmetry": {"mirrors": sorted(EIGHTH)}, "stretch": {"factor": d / start - 1.0},
+            "relax": {"method": "hessian", "tolerance": 1e-9, "max_iterations": 40}}
+    shape = tube_catenoid(start, w)
+    with tempfile.TemporaryDirectory(prefix="tube-") as tmp:
+        wd = Path(workdir or tmp)
+        scene = scene_from_dict({**data, "name": "tube_probe"}, wd / "tube_probe.toml")
+        fe = wd / "tube_probe.fe"
+        mesh = tube_catenoid_mesh(shape, EIGHTH, counts=counts)
+        fe.write_text(render_scene(scene, mesh, zring=start,
+                                   start=f"the exact free film at d/R = {start!r}, "
+                                         f"{counts[0]} x {counts[1]} cells"))
+        try:
+            with np.errstate(invalid="ignore", divide="ignore"):  # a film running away
+                report = relax_static(scene, fe, None)
+        except (EvolverError, SpbError, ValueError) as exc:  # the film ran away
+            log.info("d = %.7f w = %g: the relaxation failed: %s", d, w,
+                     str(exc).splitlines()[0])
+            return {"status": f"failed: {str(exc).splitlines()[0]}", "stable": False,
+                    "vertices": len(mesh.points), "lowest_eigenvalue": math.nan}
+    report["stable"] = bool(report["status"] == "ok" and report["lowest_eigenvalue"] > 0)
+    return report
 
 
 def convergence(d: float, w: float, edge: float, levels: int = 3) -> dict:
@@ -48,12 +89,14 @@ def convergence(d: float, w: float, edge: float, levels: int = 3) -> dict:
     rows, cols = mesh_counts(exact, EIGHTH, edge)
     table = []
     for k in range(levels):
-        r = solve(TubeSolve(d, w, EIGHTH, edge / 2 ** k, (rows * 2 ** k, cols * 2 ** k)))
-        table.append({"edge": edge / 2 ** k, "vertices": r["vertices"], "status": r["status"],
-                      "neck_radius": r["neck_radius"], "neck_error": r["neck_error"],
+        r = solve(d, w, (rows * 2 ** k, cols * 2 ** k))
+        table.append({"half_separation": d, "tube_radius": w, "edge": edge / 2 ** k,
+                      "vertices": r["vertices"], "status": r["status"],
+                      "neck_radius": r["neck_radius"],
+                      "neck_error": r["neck_radius"] - exact.neck_radius,
                       "area_error": r["area_norm"] - exact.area_norm,
-                      "cos_psi_max": r["cos_psi_max"],
-                      "eigenvalue": r["lowest_eigenvalue"],
+                      "cos_psi_max": max(abs(r["cos_psi_min"]), abs(r["cos_psi_max"])),
+                      "eigenvalue": r["lowest_eigenvalue"], "exact_eigenvalue": lam,
                       "eigenvalue_error": r["lowest_eigenvalue"] - lam,
                       "evolver_cpu_s": r["evolver_cpu_s"]})
     orders = {key: [_order(a[key], b[key]) for a, b in zip(table, table[1:])]
@@ -70,46 +113,48 @@ def _order(coarse: float, fine: float) -> float:
     return math.log2(abs(coarse) / abs(fine))
 
 
-def stable(d: float, w: float, edge: float, counts: tuple[int, int] | None = None) -> dict:
-    """Relax the eighth film at half-separation ``d`` from the nearest exact film; stable
-    when the relaxation converges and the lowest eigenvalue is positive."""
-    r = solve(TubeSolve(d, w, EIGHTH, edge, counts))
-    r["stable"] = bool(r["converged"] and r["lowest_eigenvalue"] > 0)
-    return r
-
-
-def critical(w: float, edge: float, tol: float = 1e-5, width: float = 0.02,
+def critical(w: float, edge: float, tol: float = 1e-6, width: float = 0.02,
              level: int = 0) -> dict:
-    """Bisect the half-separation in ``d_c(w) +- width`` to ``tol`` on :func:`stable`, on
-    the mesh of the fold's film at ``edge`` with its rows and columns doubled ``level``
-    times (so that levels of one study are exact refinements)."""
+    """Bisect the half-separation in ``d_c(w) +- width`` to ``tol`` on stability, on the
+    mesh of the fold's film at ``edge`` with its rows and columns doubled ``level`` times
+    (so that the levels of one study are exact refinements); beyond the fold the start
+    is the fold's film stretched onto the tubes."""
     t0 = time.monotonic()
     exact = fold(w)
     rows, cols = mesh_counts(tube_catenoid(exact.half_separation, w), EIGHTH, edge)
     counts = (rows * 2 ** level, cols * 2 ** level)
-    edge = edge / 2 ** level
+
+    def probe(d: float) -> dict:
+        return solve(d, w, counts, start=min(d, exact.half_separation * (1 - 1e-12)))
+
     lo, hi = exact.half_separation - width, exact.half_separation + width
-    low, high = stable(lo, w, edge, counts), stable(hi, w, edge, counts)
+    low, high = probe(lo), probe(hi)
     if not low["stable"] or high["stable"]:
-        raise RuntimeError(f"w = {w}, edge {edge}: [{lo}, {hi}] does not bracket the fold "
+        raise RuntimeError(f"w = {w}, level {level}: [{lo}, {hi}] does not bracket the fold "
                            f"(stable at lo: {low['stable']}, at hi: {high['stable']})")
     probes = 2
     while hi - lo > tol:
         mid = 0.5 * (lo + hi)
-        r = stable(mid, w, edge, counts)
+        r = probe(mid)
         probes += 1
-        log.info("w %g edge %g: d = %.6f %s (lowest eigenvalue %.4g)", w, edge, mid,
+        log.info("w %g level %d: d = %.7f %s (lowest eigenvalue %.4g)", w, level, mid,
                  "stable" if r["stable"] else "unstable", r["lowest_eigenvalue"])
         if r["stable"]:
             lo, low = mid, r
         else:
             hi = mid
     d_c = 0.5 * (lo + hi)
-    return {"tube_radius": w, "edge": edge, "vertices": low["vertices"], "bracket": [lo, hi],
-            "d_critical": d_c, "exact_d_critical": exact.half_separation,
-            "error": d_c - exact.half_separation, "eigenvalue_at_stable_end": low["lowest_eigenvalue"],
+    return {"tube_radius": w, "edge": edge / 2 ** level, "vertices": low["vertices"],
+            "bracket": [lo, hi], "d_critical": d_c, "exact_d_critical": exact.half_separation,
+            "error": d_c - exact.half_separation,
+            "eigenvalue_at_stable_end": low["lowest_eigenvalue"],
             "exact_eigenvalue_at_stable_end": lowest_eigenvalue(tube_catenoid(lo, w)),
             "probes": probes, "seconds": time.monotonic() - t0}
+
+
+def _orders_text(orders: list[float]) -> str:
+    """Observed orders between successive levels, as the docs print them."""
+    return ", ".join(f"{p:.2f}" for p in orders)
 
 
 def _case(text: str) -> tuple[float, float]:
@@ -149,16 +194,23 @@ def main(argv: list[str] | None = None) -> int:
                    for w in args.critical
                    for rows in [[c for c in crit if c["tube_radius"] == w]]}
     for c in crit:
-        log.info("w %.3f edge %.3f  V %5d  d_c %.5f  exact %.5f  error %+.1e", c["tube_radius"],
+        log.info("w %.3f edge %.4f  V %5d  d_c %.6f  exact %.7f  error %+.2e", c["tube_radius"],
                  c["edge"], c["vertices"], c["d_critical"], c["exact_d_critical"], c["error"])
     fmt.make_output_dir(args.out)
     write_json(args.out / fmt.SUMMARY, {
-        "convergence": conv, "critical": crit, "critical_orders": crit_orders,
+        "convergence": [row for c in conv for row in c["levels"]],
+        "orders": [{"half_separation": c["half_separation"], "tube_radius": c["tube_radius"],
+                    "exact_neck_radius": c["exact_neck_radius"],
+                    **{k: _orders_text(v) for k, v in c["orders"].items()}} for c in conv],
+        "critical": crit,
+        "critical_orders": [{"tube_radius": float(w), "orders": _orders_text(v)}
+                            for w, v in crit_orders.items()],
         "tolerance": args.tol,
-        "method": "one eighth of the film (mirrors x, y, z), SPB free on the tori "
-                  "(level-set constraints), hessian_seek to 1e-9 (vertex moves in mean "
-                  "edges, cos Psi); lowest eigenvalue of the area Hessian (hessian_normal, "
-                  "linear metric, ritz)"})
+        "method": "one eighth of the film (mirrors x, y, z), SPB free on the torus "
+                  "tube_top (a level-set constraint), the catenoid system's static solve "
+                  "(plain Newton sweeps to 1e-9 in vertex moves over mean edges and in cos "
+                  "Psi); lowest eigenvalue of the area Hessian (normal motions, linear "
+                  "metric, ritz)"})
     print(f"wrote {args.out / fmt.SUMMARY}")
     return 0
 

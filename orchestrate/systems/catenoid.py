@@ -7,11 +7,21 @@ catenoid. The film is relaxed (``relax.method`` sweeps) until one sweep changes 
 vertex by more than ``relax.tolerance`` mean edge lengths and no ``cos Psi`` by more
 than ``relax.tolerance``; the stretch, if declared, is applied first.
 
+With ``[rings] tube_radius = w > 0`` the rings are wires of finite thickness (tori): the
+film, stored above the mirror ``z = 0``, meets the top tube along an SPB that slides
+freely on it (constraint ``tube_top``, :class:`orchestrate.physics.torus.Torus`), and
+``geometry.half_separation`` is the half-distance of the tube centres; the start is the
+exact free film of :mod:`orchestrate.physics.tube` on its own mesh
+(:func:`orchestrate.physics.tube_mesh.tube_catenoid_mesh`).
+
 ``summary.json``: ``area_norm`` (whole-film area over ``2 pi R^2`` for a catenoid, over
 ``pi R^2`` for a hemicatenoid), ``neck_radius`` (R), ``vertices``, ``facets``,
 ``wall_s``, ``lowest_eigenvalue`` (of the area Hessian for normal motions, with
 Evolver's linear metric, so it approximates the Jacobi operator's eigenvalue in
-``1/R^2``; negative = unstable), and the exact catenoid's values for comparison.
+``1/R^2``; negative = unstable; on tubes it carries the wire's curvature, the boundary
+term ``1/w`` of the second variation, since Evolver's Hessian includes a level-set
+constraint's curvature), and the exact film's values for comparison (on tubes also
+``tube_radius``, ``exact_lowest_eigenvalue`` and ``exact_d_critical``, the fold).
 
 :class:`CatenoidFilm` is what this and the hemicatenoid's collapse
 (:mod:`orchestrate.systems.hemicatenoid`) share: the initial film, a structured
@@ -22,6 +32,7 @@ plate), and its datafile. Lengths in ``R``.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import time
@@ -35,6 +46,8 @@ from orchestrate.evolver.surface import Surface
 from orchestrate.physics import measure
 from orchestrate.physics.catenoid import D_CRITICAL, catenoid
 from orchestrate.physics.mesh import Mesh, catenoid_mesh
+from orchestrate.physics.tube import fold, lowest_eigenvalue, tube_catenoid
+from orchestrate.physics.tube_mesh import tube_catenoid_mesh
 from orchestrate.evolver.session import Session
 from orchestrate.run.film import Film
 from orchestrate.run.rundir import RunDir, update_meta
@@ -51,17 +64,25 @@ class CatenoidFilm(System):
     """The film between two coaxial rings, starting on the exact catenoid."""
 
     kind = "catenoid"
+    #: ``tuber``: the rings' wire radius, on tubes
+    datafile_parameters = {**System.datafile_parameters, "tuber": "rings.tube_radius"}
 
     def initial_mesh(self) -> Mesh:
-        """The structured mesh on the exact catenoid at the scene's half-separation."""
+        """The structured mesh on the exact catenoid at the scene's half-separation (on
+        tubes, the exact free film's; ``mesh.z_grading`` applies to rings alone)."""
         sc = self.scene
+        if tube_radius(sc):
+            shape = tube_catenoid(sc.geometry.half_separation, tube_radius(sc),
+                                  sc.geometry.branch)
+            return tube_catenoid_mesh(shape, frozenset(sc.symmetry.mirrors), sc.mesh.edge)
         shape = catenoid(sc.geometry.half_separation, sc.geometry.branch)
         return catenoid_mesh(shape, sc.domain, sc.mesh.edge, sc.mesh.z_grading)
 
     def initial_datafile(self) -> str:
-        g = self.scene.geometry
+        g, w = self.scene.geometry, tube_radius(self.scene)
+        film = f"free film between tubes of radius {w}" if w else "catenoid"
         return render_scene(self.scene, self.initial_mesh(), zring=g.half_separation,
-                            start=f"the exact {g.branch} catenoid at d/R = "
+                            start=f"the exact {g.branch} {film} at d/R = "
                                   f"{g.half_separation}, edge {self.scene.mesh.edge} R")
 
     def adopted(self, surface: Surface) -> None:
@@ -112,6 +133,9 @@ def relax_static(scene: Scene, datafile: Path, log_path: Path | None,
             surface.fix_plate(scene.geometry.start == "exact_catenoid")
         if scene.stretch.factor:
             surface.stretch(scene.stretch.factor)
+            # the rings (and a tube wall with them) are where the stretch put them
+            scene = dataclasses.replace(scene, geometry=dataclasses.replace(
+                scene.geometry, half_separation=surface.scalar("zring")))
         film = Film(scene, session)
         stats = film.relax(force_check=True, min_sweeps=2)
         mesh = film.mesh
@@ -140,13 +164,33 @@ def relax_static(scene: Scene, datafile: Path, log_path: Path | None,
         report["evolver_cpu_s"] = session.evolver.cpu_seconds()
     finally:
         session.close()
-    d = report["half_separation"]
-    if 0 < d <= D_CRITICAL:
+    d, w = report["half_separation"], tube_radius(scene)
+    if w:
+        report.update(exact_tube_film(d, w, scene.geometry.branch))
+    elif 0 < d <= D_CRITICAL:
         exact = catenoid(d, scene.geometry.branch)
         report["exact_area_norm"] = exact.area_norm
         report["exact_neck_radius"] = exact.neck_radius
     report["wall_s"] = time.monotonic() - t0
     return report
+
+
+def tube_radius(scene: Scene) -> float:
+    """The rings' wire radius ``w`` (R): 0 for a wire of zero thickness."""
+    return scene.rings.tube_radius if scene.rings is not None else 0.0
+
+
+def exact_tube_film(d: float, w: float, branch: str) -> dict:
+    """The summary's exact values for the film between tubes of radius ``w`` at tube
+    centres ``z = +-d`` (R): the fold ``exact_d_critical`` always, and where the free
+    film exists its area, neck and lowest eigenvalue (the second variation with the
+    wire's curvature term, :func:`orchestrate.physics.tube.lowest_eigenvalue`)."""
+    out = {"tube_radius": w, "exact_d_critical": fold(w).half_separation}
+    if w < d <= out["exact_d_critical"]:
+        exact = tube_catenoid(d, w, branch)
+        out.update(exact_area_norm=exact.area_norm, exact_neck_radius=exact.neck_radius,
+                   exact_lowest_eigenvalue=lowest_eigenvalue(exact))
+    return out
 
 
 def ring_onto_plate(surface: Surface, half_thickness: float) -> int:
