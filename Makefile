@@ -27,7 +27,7 @@ TABLE1 := hemicatenoid_n12_s5 hemicatenoid_n23_s5 hemicatenoid_n1_s5 hemicatenoi
 .PHONY: help setup venv evolver demo test test-fast physics stress check render run \
         figures figures-quick fig5 fig6 fig7 fig8 table1 movie rod-figure stl gallery gallery-all \
         critical bench-relax bench-cost bench-naive accuracy separation bench rod-convergence \
-        tube-catenoid \
+        tube-catenoid mobius \
         sweep fit vtk clean clobber need-%
 
 help: ## list the targets
@@ -184,6 +184,10 @@ runs/critical/summary.json: $(CODE) | setup
 tube-catenoid: runs/tube_catenoid/summary.json ## the film between tubes (rings of wire of finite thickness) against the exact film: convergence and d_c(w) (~15 CPU s)
 runs/tube_catenoid/summary.json: $(CODE) | setup
 	$(PY) -m orchestrate.studies.tube_catenoid --out $(@D)
+
+mobius: runs/mobius_static/summary.json ## the Moebius film on its tube: w -> 0, continuation in the band's half-width, where its branch ends (~20 CPU min)
+runs/mobius_static/summary.json: $(CODE) | setup
+	$(PY) -m orchestrate.studies.mobius_static --out $(@D)
 
 bench-relax: runs/bench/relax.csv ## relaxation strategies: CPU seconds against vertex count (~5 min)
 runs/bench/relax.csv: $(CODE) | setup

@@ -38,6 +38,8 @@ QUICK = (ROOT / "runs" / "hemicatenoid_n23_s5_quick.toml").read_text()
 BASE = QUICK.replace('preset = "draft"', 'name = "hostile"\npreset = "draft"')
 #: The film between rings of wire of finite thickness (tubes), static.
 TUBES = (ROOT / "runs" / "tube_catenoid_static.toml").read_text()
+#: The one-sided film on a tube around the standard Moebius band's boundary, static.
+MOBIUS = (ROOT / "runs" / "mobius_static.toml").read_text()
 
 
 @dataclass
@@ -210,6 +212,17 @@ CASES: list[Case] = [
           "geometry.half_separation", "fold d_c"),
     check(TUBES.replace('["x", "y", "z"]', '["x", "z"]') + "\n[plate]\nthickness = 0.008\n",
           "plate", "pass through both wires"),
+    # -- a tube around a closed curve (the Moebius film's wire) -------------------------
+    check(MOBIUS.replace("tube_radius = 0.05", "tube_radius = 0.5"), "mobius.tube_radius",
+          "half the distance between the curve's strands"),
+    check(MOBIUS.replace("half_width = 0.5", "half_width = 0.7").replace(
+        "tube_radius = 0.05", "tube_radius = 0.66"), "mobius.tube_radius",
+          "smallest radius of curvature"),
+    check(MOBIUS.replace('spb = "free"', 'spb = "free"\nhalf_twists = 1.5'),
+          "mobius.half_twists", "not closed"),
+    check(MOBIUS.replace('spb = "free"', 'spb = "free"\nhalf_twists = 2'),
+          "mobius.half_twists", "intersects itself"),
+    check(MOBIUS + "\n[plate]\nthickness = 0.008\n", "plate", "the wire is the wall"),
     # -- sizes and numerical keys -----------------------------------------------------------
     check(add("mesh", "edge = 1e-4\nedge_min = 1e-5"), "mesh.edge", "max_vertices"),
     check(add("mesh", "edge_min = 1e-4\nedge_max = 0.002"), "mesh.edge_max", "max_vertices"),

@@ -1,4 +1,4 @@
-"""The datafile of the one-sided (Möbius) film on the standard band's boundary:
+"""The datafile of the one-sided (Möbius) film on the boundary of a band:
 ``templates/mobius_tube.fe.j2`` with the boundary ``tube`` (two parameters: a wire of
 finite thickness) or ``wire`` (one parameter: zero thickness), rendered with Jinja's
 ``StrictUndefined``. SPB vertices are written by their boundary parameters (``p1 p2``
@@ -20,6 +20,11 @@ TEMPLATE = "mobius_tube.fe.j2"
 def boundary_name(tube_radius: float) -> str:
     """The datafile's boundary the SPB lies on: ``tube`` (w > 0) or ``wire`` (w = 0)."""
     return "tube" if tube_radius > 0 else "wire"
+
+
+def _comment(text: str) -> str:
+    """``text`` safe inside a ``//`` comment line (no newline ends the comment early)."""
+    return "".join(c if c.isprintable() else "?" for c in text)
 
 
 def mobius_rows(mm: MobiusMesh, tube_radius: float) -> dict[str, list[Row]]:
@@ -45,22 +50,22 @@ def mobius_rows(mm: MobiusMesh, tube_radius: float) -> dict[str, list[Row]]:
 
 
 def render_mobius(mm: MobiusMesh, half_width: float, tube_radius: float,
-                  name: str = "mobius_tube", source: str = "orchestrate.evolver.mobius_render",
-                  start: str = "the ruled band", spb_held: bool = False) -> str:
-    """The datafile text of the Möbius film ``mm`` on the band of half-width ``half_width``
-    with a tube of radius ``tube_radius`` (0: the wire itself)."""
+                  half_twists: int = 1, name: str = "mobius_tube",
+                  source: str = "orchestrate.evolver.mobius_render",
+                  start: str = "the ruled band", spb_note: str = "") -> str:
+    """The datafile text of the Möbius film ``mm`` on the band of half-width
+    ``half_width`` with ``half_twists`` half-twists and a tube of radius ``tube_radius``
+    (0: the wire itself); ``spb_note`` says in the header what holds the SPB."""
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
                              autoescape=False)
     tube = tube_radius > 0
-    if spb_held:
-        note = "held fixed where the start put it (a wire of that shape)"
-    elif tube:
-        note = "slides freely on the tube (static solve: the film meets it at Psi = pi/2)"
-    else:
-        note = "the wire itself (the film's boundary)"
-    context = {"name": name, "source": source, "start": start, "spb_note": note,
-               "tube": tube, "half_width": repr(float(half_width)),
-               "tube_radius": repr(float(tube_radius)), "labels": [],
-               "rings": [boundary_name(tube_radius)], **mobius_rows(mm, tube_radius)}
+    note = spb_note or ("held fixed by the orchestrator while the film relaxes (fix_spb); "
+                        "a free SPB is moved by it on the tube" if tube
+                        else "the wire itself (the film's fixed boundary)")
+    context = {"name": _comment(name), "source": _comment(source), "start": _comment(start),
+               "spb_note": _comment(note), "tube": tube, "half_width": repr(float(half_width)),
+               "tube_radius": repr(float(tube_radius)), "half_twists": int(half_twists),
+               "labels": [], "rings": [boundary_name(tube_radius)],
+               **mobius_rows(mm, tube_radius)}
     return env.get_template(TEMPLATE).render(**context)

@@ -106,10 +106,16 @@ class ReducedHessian:
 
     def lowest(self, k: int = 3, shift: float = -50.0) -> np.ndarray:
         """The ``k`` lowest eigenvalues (1/R^2), by shift-invert below them."""
+        return self.lowest_modes(k, shift)[0]
+
+    def lowest_modes(self, k: int = 3, shift: float = -50.0) -> tuple[np.ndarray, np.ndarray]:
+        """The ``k`` lowest eigenvalues (1/R^2), ascending, and their eigenvectors (one
+        column per value, a displacement per degree of freedom along ``basis``)."""
         k = min(k, self.hessian.shape[0] - 1)
-        vals = eigsh(self.hessian.tocsc(), k=k, M=self.mass.tocsc(), sigma=shift,
-                     which="LM", return_eigenvectors=False)
-        return np.sort(vals)
+        vals, vecs = eigsh(self.hessian.tocsc(), k=k, M=self.mass.tocsc(), sigma=shift,
+                           which="LM")
+        order = np.argsort(vals)
+        return vals[order], vecs[:, order]
 
     def newton_step(self, only: np.ndarray | None = None) -> np.ndarray:
         """``-H^-1 g``: the Newton step of every degree of freedom (R). ``only``: mask of

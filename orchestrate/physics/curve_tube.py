@@ -10,8 +10,9 @@ a fixed sampling of the curve and finished by Newton's method on
 signed distance ``|p - C(t*)| - w``. The nearest point is unique within the curve's
 thickness (below its smallest radius of curvature and half its strand distance), which
 :meth:`CurveTube.checked` verifies for ``w``; points further out than that from the
-curve may get a locally nearest core point. Same interface as
-:class:`orchestrate.physics.torus.Torus`; lengths in ``R``.
+curve may get a locally nearest core point. A wall of the
+:class:`~orchestrate.physics.wall.Wall` protocol (the tangent-plane geometry of
+:class:`~orchestrate.physics.wall.CurvedWall`), like the torus; lengths in ``R``.
 
 For the datafile the tube is a parametric surface with two parameters,
 ``C(p1) + w (cos(p2) e1(p1) + sin(p2) e2(p1))``, which needs a smooth normal frame
@@ -27,16 +28,22 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from orchestrate.physics.space_curve import ClosedCurve, MobiusBoundary, check_tube_radius
+from orchestrate.physics.wall import CurvedWall
 
 
 @dataclass(frozen=True)
-class CurveTube:
+class CurveTube(CurvedWall):
     """The surface at distance ``tube_radius`` from the closed curve ``curve`` (R)."""
 
     curve: ClosedCurve
     tube_radius: float
+    #: the datafile's two-parameter boundary (not a level-set constraint) carrying the SPB
     label: str = "tube"
     axes: str = "xyz"
+    #: the film may not cross the tube; a hair inside is contact (``health.penetration_tol``)
+    one_sided: bool = False
+    holds_axis: bool = False
+    commands: str = "curve_tube.cmd"
     samples: int = 2048
     _table: tuple[np.ndarray, np.ndarray] = field(init=False, repr=False, compare=False)
 
@@ -83,14 +90,6 @@ class CurveTube:
         _, d, r = self._offset(points)
         return d / r[:, None]
 
-    def flatten(self, points: np.ndarray) -> np.ndarray:
-        return np.array(points, float)
-
-    def tangential(self, vectors: np.ndarray, points: np.ndarray) -> np.ndarray:
-        n = self.normal(points)
-        v = np.array(vectors, float)
-        return v - np.einsum("ij,ij->i", v, n)[:, None] * n
-
     def project(self, points: np.ndarray) -> np.ndarray:
         core, d, r = self._offset(points)
         return core + d * (self.tube_radius / r)[:, None]
@@ -99,9 +98,19 @@ class CurveTube:
         """Signed distance from the tube's surface, positive outside (R)."""
         return self._offset(points)[2] - self.tube_radius
 
-    def move(self, points: np.ndarray, displacement: np.ndarray) -> np.ndarray:
-        p = np.asarray(points, float)
-        return self.project(p + self.tangential(displacement, p)) - p
+    def unroll(self, points: np.ndarray) -> np.ndarray:
+        """SPB points in two tube coordinates: the arc length along the curve (sampled,
+        trapezoidal) to the nearest core point, and ``w`` times the angle ``v`` around the
+        tube (the frame of :meth:`surface_point`); for the self-intersection check."""
+        tv = self.surface_parameters(points)
+        grid = np.linspace(0.0, 1.0, 65)[None, :] * tv[:, :1]
+        speed = np.linalg.norm(self.curve.velocity(grid.ravel()), axis=1).reshape(grid.shape)
+        arc = np.trapezoid(speed, grid, axis=1)
+        return np.stack([arc, self.tube_radius * tv[:, 1]], axis=1)
+
+    def band_top(self, band: float) -> float | None:
+        """None: no band of finer edges near the tube."""
+        return None
 
     def surface_point(self, t: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``C(t) + w (cos v e1(t) + sin v e2(t))``: the datafile's two-parameter boundary
@@ -123,7 +132,7 @@ class CurveTube:
         return np.stack([t, np.mod(v, 2 * math.pi)], axis=1)
 
 
-def mobius_tube(b: float, w: float, label: str = "tube") -> CurveTube:
-    """The tube of radius ``w`` around the standard Möbius band's boundary of half-width
-    ``b``, checked to be embedded."""
-    return CurveTube.checked(MobiusBoundary(b), w, label=label)
+def mobius_tube(b: float, w: float, label: str = "tube", half_twists: float = 1) -> CurveTube:
+    """The tube of radius ``w`` around the boundary of the band of half-width ``b`` with
+    ``half_twists`` half-twists (1: the standard Möbius band), checked to be embedded."""
+    return CurveTube.checked(MobiusBoundary(b, half_twists), w, label=label)

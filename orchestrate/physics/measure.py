@@ -129,3 +129,24 @@ def spb_heights(mesh: Mesh, chains: list[SpbChain]) -> tuple[float, float, float
         w.append(share)
     w = np.concatenate(w)
     return float(z.min()), float(z.max()), float(np.sum(w * z) / np.sum(w))
+
+
+def ray_crossings(mesh: Mesh, origin: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """Distances ``t >= 0`` (in units of ``|direction|``) at which the ray ``origin + t
+    direction`` crosses the film's facets, ascending (Möller-Trumbore; a crossing through
+    an edge or a vertex shared by several facets is counted once per facet)."""
+    p, f = mesh.points, mesh.faces
+    a, b, c = p[f[:, 0]], p[f[:, 1]], p[f[:, 2]]
+    e1, e2 = b - a, c - a
+    d = np.asarray(direction, float)
+    h = np.cross(d, e2)
+    det = np.einsum("ij,ij->i", e1, h)
+    ok = np.abs(det) > 1e-14
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    s = np.asarray(origin, float) - a
+    u = inv * np.einsum("ij,ij->i", s, h)
+    q = np.cross(s, e1)
+    v = inv * (q @ d)
+    t = inv * np.einsum("ij,ij->i", e2, q)
+    hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t >= 0)
+    return np.sort(t[hit])

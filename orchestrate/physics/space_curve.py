@@ -3,16 +3,20 @@ be without overlapping itself.
 
 A curve is ``C(t)``, ``t`` in ``[0, period)``, vectorised over ``t`` (arrays of shape
 (k,) give (k, 3)); lengths in ``R``. :class:`MobiusBoundary` is the boundary of the
-standard Möbius band of core radius 1 and half-width ``b``::
+band of core radius 1, half-width ``b`` and ``k`` half-twists (``k = 1``: the standard
+Möbius band)::
 
-    C(u) = ((1 + b cos(u/2)) cos u, (1 + b cos(u/2)) sin u, b sin(u/2)),  u in [0, 4 pi)
+    C(u) = ((1 + b cos(k u/2)) cos u, (1 + b cos(k u/2)) sin u, b sin(k u/2)),  u in [0, 4 pi)
 
 with exact derivatives and a closed-form normal frame: the band's ruling direction
-``m(u) = cos(u/2) e_r + sin(u/2) e_z`` is perpendicular to ``C'(u)`` (``C' = -(b/2) sin(u/2)
-e_r + (1 + b cos(u/2)) e_phi + (b/2) cos(u/2) e_z``, whose dot product with ``m`` vanishes)
-and ``C = core + b m``, so ``m`` points out of the band, away from its core circle;
-``e2 = T x m`` completes the frame. :class:`ParametricCurve` takes any position
-function, with derivatives by central differences.
+``m(u) = cos(k u/2) e_r + sin(k u/2) e_z`` is perpendicular to ``C'(u)`` (``C' = -(b k/2)
+sin(k u/2) e_r + (1 + b cos(k u/2)) e_phi + (b k/2) cos(k u/2) e_z``, whose dot product
+with ``m`` vanishes) and ``C = core + b m``, so ``m`` points out of the band, away from its
+core circle; ``e2 = T x m`` completes the frame. For odd ``k`` the curve closes after
+``4 pi`` (one boundary, a one-sided band; ``k = 3``: a trefoil knot); for even ``k`` it
+closes after ``2 pi`` and over ``4 pi`` traces itself twice; for other ``k`` it does not
+close. :class:`ParametricCurve` takes any position function, with derivatives by central
+differences.
 
 Tube limits (the thickness of the curve, Gonzalez & Maddocks): a tube of radius ``w``
 around ``C`` is embedded iff ``w`` is below both the smallest radius of curvature and
@@ -75,14 +79,17 @@ class ParametricCurve(ClosedCurve):
 
 @dataclass(frozen=True)
 class MobiusBoundary(ClosedCurve):
-    """The boundary of the standard Möbius band, core radius 1, half-width ``b`` (R)."""
+    """The boundary of the band of core radius 1, half-width ``b`` (R) and
+    ``half_twists`` half-twists (1: the standard Möbius band), over ``u`` in ``[0, 4 pi)``."""
 
     b: float
+    half_twists: float = 1.0
     period: float = 4 * math.pi
 
     def _cyl(self, t):
         u = np.atleast_1d(np.asarray(t, float))
-        return u, np.cos(u / 2), np.sin(u / 2), np.cos(u), np.sin(u)
+        k = self.half_twists
+        return u, np.cos(k * u / 2), np.sin(k * u / 2), np.cos(u), np.sin(u)
 
     def position(self, t: np.ndarray | float) -> np.ndarray:
         u, c, s, cu, su = self._cyl(t)
@@ -91,25 +98,26 @@ class MobiusBoundary(ClosedCurve):
 
     def velocity(self, t: np.ndarray | float) -> np.ndarray:
         u, c, s, cu, su = self._cyl(t)
-        b, r = self.b, 1 + self.b * c
-        dr = -0.5 * b * s
-        return np.stack([dr * cu - r * su, dr * su + r * cu, 0.5 * b * c], axis=1)
+        b, r, h = self.b, 1 + self.b * c, 0.5 * self.half_twists
+        dr = -h * b * s
+        return np.stack([dr * cu - r * su, dr * su + r * cu, h * b * c], axis=1)
 
     def acceleration(self, t: np.ndarray | float) -> np.ndarray:
         u, c, s, cu, su = self._cyl(t)
-        b, r = self.b, 1 + self.b * c
-        dr, ddr = -0.5 * b * s, -0.25 * b * c
+        b, r, h = self.b, 1 + self.b * c, 0.5 * self.half_twists
+        dr, ddr = -h * b * s, -h * h * b * c
         return np.stack([ddr * cu - 2 * dr * su - r * cu, ddr * su + 2 * dr * cu - r * su,
-                         -0.25 * b * s], axis=1)
+                         -h * h * b * s], axis=1)
 
     def frame(self, t: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
         """The unit normals ``(m, e2)`` at ``C(t)``: ``m`` the band's ruling (out of the
-        band), ``e2 = T x m`` (module docstring), each (k, 3)."""
+        band), ``e2 = T x m = (r s e_r + (b k/2) e_phi - r c e_z) / |C'|`` (module
+        docstring; ``c, s = cos, sin(k u/2)``, ``r = 1 + b c``), each (k, 3)."""
         u, c, s, cu, su = self._cyl(t)
-        b, r = self.b, 1 + self.b * c
+        b, r, h = self.b, 1 + self.b * c, 0.5 * self.half_twists
         m = np.stack([c * cu, c * su, s], axis=1)
-        length = np.sqrt(r ** 2 + 0.25 * b ** 2)
-        e2 = np.stack([(r * s * cu - 0.5 * b * su) / length, (r * s * su + 0.5 * b * cu) / length,
+        length = np.sqrt(r ** 2 + (h * b) ** 2)
+        e2 = np.stack([(r * s * cu - h * b * su) / length, (r * s * su + h * b * cu) / length,
                        -r * c / length], axis=1)
         return m, e2
 

@@ -20,6 +20,7 @@ import numpy as np
 from orchestrate.physics.contact import ContactAngles, area_gradient
 from orchestrate.physics.mesh import Mesh
 from orchestrate.physics.spb import SpbChain
+from orchestrate.physics.wall import Wall
 
 
 def spb_loop(mesh: Mesh, on_spb: np.ndarray) -> np.ndarray:
@@ -46,25 +47,22 @@ def spb_loop(mesh: Mesh, on_spb: np.ndarray) -> np.ndarray:
     return np.array(loop, int)
 
 
-def loop_tangents(points: np.ndarray, loop: np.ndarray, wall) -> np.ndarray:
+def loop_tangents(points: np.ndarray, loop: np.ndarray, wall: Wall) -> np.ndarray:
     """Unit tangents at the loop's vertices, in its order, in the wall's tangent plane."""
     p = points[loop]
     e = np.roll(p, -1, axis=0) - p
     e /= np.linalg.norm(e, axis=1)[:, None]
-    t = e + np.roll(e, 1, axis=0)
-    t = wall.tangential(t, p)
+    t = wall.finish_tangents(e + np.roll(e, 1, axis=0), p)
     return t / np.linalg.norm(t, axis=1)[:, None]
 
 
-def loop_contact_angles(mesh: Mesh, loop: np.ndarray, wall) -> ContactAngles:
+def loop_contact_angles(mesh: Mesh, loop: np.ndarray, wall: Wall) -> ContactAngles:
     """``cos Psi``, in-wall normals ``N``, tangents, dual lengths and forces along the loop."""
     force = -area_gradient(mesh.points, mesh.faces)[loop]
-    t = loop_tangents(mesh.points, loop, wall)
-    n_w = wall.normal(mesh.points[loop])
-    n = np.cross(n_w, t)
-    n /= np.linalg.norm(n, axis=1)[:, None]
-    fn, fw = np.einsum("ij,ij->i", force, n), np.einsum("ij,ij->i", force, n_w)
     p = mesh.points[loop]
+    t = loop_tangents(mesh.points, loop, wall)
+    n = wall.in_wall_normals(t, p)
+    fn, fw = np.einsum("ij,ij->i", force, n), wall.normal_part(force, p)
     lengths = 0.5 * (np.linalg.norm(np.roll(p, -1, 0) - p, axis=1)
                      + np.linalg.norm(p - np.roll(p, 1, 0), axis=1))
     return ContactAngles(SpbChain(loop), fn / np.hypot(fn, fw), n, t, lengths, force)

@@ -15,6 +15,7 @@ from typing import Callable
 
 from orchestrate.physics.catenoid import D_CRITICAL, catenoid
 from orchestrate.physics.ring_rod import existence_limit, exists
+from orchestrate.physics.space_curve import CurveError, check_closed, thickness
 from orchestrate.scene.rings import max_half_separation
 from orchestrate.scene.sections import GEOMETRY_KINDS, Scene, SceneError
 
@@ -28,6 +29,8 @@ class Kind:
     section: str
     template: Callable[[Scene], str]
     check: Callable[[Scene], None]
+    #: vertices of its initial mesh, for the size guard (None: the catenoid's estimate)
+    vertices: Callable[[Scene], int] | None = None
 
 
 def _catenoid(s: Scene) -> None:
@@ -154,11 +157,59 @@ def _frame(s: Scene) -> None:
         raise SceneError(p, "frame.contour", "an existing CSV file", str(source))
 
 
+def _mobius(s: Scene) -> None:
+    """A one-sided film on the boundary of a band: nothing but its wire (no plate, no
+    rings), stored whole, static; a boundary that closes once (an odd number of
+    half-twists) and a tube around it that does not overlap itself (below half the
+    distance between the curve's strands and its smallest radius of curvature)."""
+    p, m = s.path, s.mobius
+    _no_tubes(s)
+    if s.plate is not None:
+        raise SceneError(p, "plate", 'no [plate] with geometry.kind = "mobius" (the wire is '
+                                     "the wall)")
+    if s.friction is not None:
+        raise SceneError(p, "friction", 'no [friction] with geometry.kind = "mobius" (a '
+                                        "static solve, its SPB free or held)")
+    if s.symmetry.mirrors:
+        raise SceneError(p, "symmetry.mirrors", '[] with geometry.kind = "mobius" (the '
+                                                "film is stored whole)", list(s.symmetry.mirrors))
+    if s.stretch.factor:
+        raise SceneError(p, "stretch.factor", '0 with geometry.kind = "mobius"', s.stretch.factor)
+    if s.geometry.start == "exact_catenoid":
+        _exact_start_refused(s)
+    curve = m.curve()
+    try:
+        check_closed(curve)
+    except CurveError as exc:
+        raise SceneError(p, "mobius.half_twists", f"a band whose boundary closes ({exc}): "
+                         "an odd whole number", m.half_twists) from None
+    th = thickness(curve)
+    if th.half_strand_distance < 1e-9:
+        raise SceneError(p, "mobius.half_twists", "an odd whole number (with an even one the "
+                         "boundary over u in [0, 4 pi) traces its curve twice: it intersects "
+                         "itself)", m.half_twists)
+    w = m.tube_radius
+    if w and w >= th.half_strand_distance:
+        raise SceneError(p, "mobius.tube_radius", f"below half the distance between the "
+                         f"curve's strands, {th.half_strand_distance:.6g} (the tube would "
+                         "overlap itself)", w)
+    if w and w >= th.radius_of_curvature:
+        raise SceneError(p, "mobius.tube_radius", f"below the curve's smallest radius of "
+                         f"curvature, {th.radius_of_curvature:.6g} (the tube would fold over "
+                         "itself on the inside of the bend)", w)
+
+
+def _mobius_vertices(s: Scene) -> int:
+    n_u, n_s = s.mobius.counts(s.mesh.edge)
+    return n_u * (n_s + 1) + (n_u * n_s if s.mobius.crossed else 0)
+
+
 KINDS: dict[str, Kind] = {k.name: k for k in (
     Kind("catenoid", "", lambda s: "hemicatenoid.fe.j2" if s.plate is not None
          else "tube_catenoid.fe.j2" if s.wall is not None else "catenoid.fe.j2", _catenoid),
     Kind("ring_rod", "rod", lambda s: "ring_rod.fe.j2", _ring_rod),
     Kind("frame", "frame", lambda s: "hemicatenoid.fe.j2", _frame),
+    Kind("mobius", "mobius", lambda s: "mobius_tube.fe.j2", _mobius, _mobius_vertices),
 )}
 assert tuple(KINDS) == GEOMETRY_KINDS, "scene.sections.GEOMETRY_KINDS lists the kinds here"
 

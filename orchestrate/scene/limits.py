@@ -18,6 +18,7 @@ from pathlib import Path
 
 from orchestrate.physics.catenoid import D_CRITICAL, catenoid
 from orchestrate.physics.mesh import catenoid_mesh_size
+from orchestrate.scene.kinds import KINDS
 from orchestrate.scene.sections import Scene, SceneError
 
 #: Longest name, in bytes of UTF-8: a case directory ``<sweep>-<case>`` must stay a
@@ -77,6 +78,9 @@ def estimate_vertices(scene: Scene) -> tuple[int, int]:
     ``A``; near the SPB (a band ``mesh.spb_band`` high along an SPB about as long as
     the ring's half-separation plus the neck) edges go down to ``mesh.spb_edge_max``."""
     g, m = scene.geometry, scene.mesh
+    own = KINDS[g.kind].vertices
+    if own is not None:  # a film that is no catenoid: its kind counts its mesh
+        return own(scene), own(scene)
     shape = _shape(scene)
     initial = catenoid_mesh_size(shape, scene.domain, m.edge, m.z_grading)
     area = stored_area(scene)

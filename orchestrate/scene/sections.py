@@ -3,9 +3,8 @@
 A scene file ``runs/<name>.toml`` declares the film's geometry, the plate (if any),
 the symmetry used, the stretch, the friction law (if any), the mesh, the time
 stepping, the relaxation, when to stop and what to write. Only declared effects are
-simulated: without a wall (``[plate]``, or ``[rod]`` for the ring-and-rod film) there is
-no SPB and no contact-angle work; without
-``[friction]`` the run is a static solve.
+simulated: without a wall (``[plate]``, ``[rod]``, tubes) there is no SPB and no
+contact-angle work; without ``[friction]`` the run is a static solve.
 
 Each key carries what it expects and a check of its range (``_f``); reading and
 validating a file is :mod:`orchestrate.scene.load`. Units: lengths in ``R`` (the ring radius)
@@ -28,6 +27,7 @@ from analysis.kernel.friction import (MAX_EXPONENT, MIN_EXPONENT, FrictionLaw, P
 from orchestrate.physics.mesh import Domain
 from orchestrate.physics.wall import Cylinder, Plane, Wall
 from orchestrate.scene.fields import SceneError, _f, _nonneg, _positive, _within
+from orchestrate.scene.mobius import Mobius
 from orchestrate.scene.rings import Rings
 from orchestrate.scene.separation import Separation
 
@@ -44,8 +44,9 @@ class Geometry:
     """The rings and the starting film."""
 
     kind: str = _f("catenoid", '"catenoid" (two coaxial rings), "ring_rod" (a ring and a rod '
-                               'along its axis, [rod]) or "frame" (two half rings and a '
-                               'contour on the plate, [frame])',
+                               'along its axis, [rod]), "frame" (two half rings and a '
+                               'contour on the plate, [frame]) or "mobius" (a one-sided film '
+                               'on the boundary of a band, [mobius])',
                    lambda s: s in GEOMETRY_KINDS)
     ring_radius: float = _f(1.0, "a number in [1e-9, 1e9] (R, in your length unit; in "
                                  "metres when friction gives gamma, eta, prefactor)",
@@ -67,7 +68,7 @@ class Geometry:
 
 
 #: The geometries a scene may declare (``geometry.kind``).
-GEOMETRY_KINDS = ("catenoid", "ring_rod", "frame")
+GEOMETRY_KINDS = ("catenoid", "ring_rod", "frame", "mobius")
 
 
 @dataclass(frozen=True)
@@ -346,6 +347,7 @@ class Scene:
     rod: Rod | None = None
     rings: Rings | None = None
     frame: Frame | None = None
+    mobius: Mobius | None = None
     symmetry: Symmetry = field(default_factory=Symmetry)
     stretch: Stretch = field(default_factory=Stretch)
     friction: Friction | None = None
@@ -402,7 +404,7 @@ class Scene:
 WALL_SECTIONS = ("plate", "rod", "rings")
 
 SECTIONS = {"geometry": Geometry, "plate": Plate, "rod": Rod, "rings": Rings, "frame": Frame,
-            "symmetry": Symmetry, "stretch": Stretch, "friction": Friction, "mesh": MeshSpec,
+            "mobius": Mobius, "symmetry": Symmetry, "stretch": Stretch, "friction": Friction, "mesh": MeshSpec,
             "time": TimeStepping, "relax": Relax, "stop": Stop, "health": HealthChecks,
             "separation": Separation, "output": Output}
 TOP_KEYS = {"name": str, "description": str, "template": str, "datafile": str, "preset": str}

@@ -1,27 +1,23 @@
-"""Static one-sided (Möbius) film on the standard band's boundary: on a wire of zero
-thickness, or with its SPB on a tube around the wire, free to slide on it or held.
+"""The one-sided (Möbius) film on the standard band's boundary, solved by the Möbius system
+(``geometry.kind = "mobius"``): the limit ``w -> 0`` of its tube, its continuation in
+the band's half-width ``b`` (the frame parameter) with the SPB free and held, and the
+lowest eigenvalue near the film's neck on meshes graded towards it.
 
-Usage: ``python -m orchestrate.studies.mobius_static [--out runs/mobius_static] [--b 0.5]
-[--w 0.08 0.04 0.02 0.01] [--edge 0.05] [--widths 0.5 0.6 ... 0.73] [--continuation-w 0 0.05]``
-(about a CPU minute at the defaults): the limit w -> 0 at one half-width, then the films
-followed in the half-width (:func:`continuation`) on the wire and on tubes.
+Usage: ``python -m orchestrate.studies.mobius_static [--out runs/mobius_static]
+[--b 0.5] [--w 0.08 0.04 0.02 0.01] [--edge 0.05] [--widths 0.5 0.6 ... 0.73]
+[--continuation-w 0 0.05] [--neck-widths ...] [--neck-meshes 0.05:0 0.05:0.6 ...]``
+(``make mobius``). Each film is a scene of the Möbius system relaxed by its static solve
+(:func:`orchestrate.systems.mobius.solve_mobius`). A continuation starts each film from
+the one before, moved with the ruled band's change, and relaxes it by plain Newton
+sweeps, which follow the branch past a loss of stability (the lowest eigenvalue then
+negative); it stops at the first film that does not converge.
 
-Evolver holds the film with every SPB vertex fixed (on the datafile's two-parameter
-boundary ``tube``, or on the wire) and relaxes its interior: Newton sweeps with the
-normal *line* of each vertex (``hessian_normal_one``: the film has no consistent normal
-vector). A free SPB is then moved by Newton's method in Python: the reduced area
-Hessian of :mod:`orchestrate.physics.area_hessian` (interior along normal lines, each
-SPB vertex along its in-wall normal ``N`` with the tube's curvature term) gives the
-step of the SPB vertices, which go back onto the tube by its nearest-point projection
-and into Evolver as boundary parameters, and the interior is relaxed again; until
-``max |cos Psi| < cos_tolerance``. (A vertex on Evolver's two-parameter boundary also
-slides *along* the SPB, a motion of the mesh alone that the discrete area does not
-resist: free on that boundary, the SPB's Newton steps run away.)
-
-Reported: the whole film's area (R^2), ``max |cos Psi|`` on the tube, the SPB's angle
-``v`` around the tube (pi: the side facing the band), and the lowest eigenvalues of
-the reduced Hessian with the SPB free and held (linear metric, 1/R^2), with Evolver's
-own lowest eigenvalue for the held film (``ritz``, normal lines) as a cross-check.
+Writes ``summary.json``: ``limit_w_to_zero`` (the film on the wire and on tubes of
+decreasing radius at one ``b``), ``continuation`` (one row per branch and ``b``),
+``neck`` (one row per mesh and ``b``: the wire's film on meshes graded towards its neck,
+with the lowest eigenvalue and where its mode peaks), ``folds`` (per mesh: where the
+branch, followed in small steps, ends, and the fit of its lowest eigenvalue's zero,
+:func:`fold`) and ``fold_branches`` (their films).
 """
 
 from __future__ import annotations
@@ -29,185 +25,141 @@ from __future__ import annotations
 import argparse
 import logging
 import math
-import re
 import tempfile
-import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from analysis import runformat as fmt
-from orchestrate.evolver.driver import Evolver, EvolverError, pack_statements
-from orchestrate.evolver.mobius_render import render_mobius
-from orchestrate.evolver.surface import Surface
+from orchestrate.evolver.driver import EvolverError
 from orchestrate.files import write_json
 from orchestrate.paths import RUNS
-from orchestrate.physics.area_hessian import WallVertices, reduced_hessian
-from orchestrate.physics.curve_tube import CurveTube, mobius_tube
-from orchestrate.physics.mesh import Mesh
-from orchestrate.physics.mobius_mesh import counts_for_edge, mobius_mesh
-from orchestrate.physics.spb_loop import loop_contact_angles, spb_loop
+from orchestrate.scene import Scene, scene_from_dict
+from orchestrate.systems.mobius import FilmStart, datafile, solve_mobius, start_mesh
 
 log = logging.getLogger(__name__)
 
 
-@dataclass(frozen=True)
-class MobiusSolve:
-    """The film on the band of half-width ``half_width`` with a tube of radius
-    ``tube_radius`` (0: the wire itself), meshed at ``edge`` (or ``counts`` = (around,
-    across)); ``spb``: ``"free"`` on the tube or ``"held"`` where the start puts it."""
-
-    half_width: float
-    tube_radius: float
-    edge: float = 0.1
-    counts: tuple[int, int] | None = None
-    spb: str = "free"
-    tolerance: float = 1e-10
-    cos_tolerance: float = 1e-8
-    max_sweeps: int = 30
-    max_newton: int = 30
-    timeout: float = 300.0
-    #: start from this film instead of the ruled band (a continuation): positions of
-    #: every vertex in the ruled band's order, and the SPB's tube angles v
-    start_points: np.ndarray | None = None
-    start_angles: np.ndarray | None = None
-    crossed: bool = False  # cells cut in four: the mesh has the curve's half-turn symmetry
+def mobius_scene(b: float, w: float, edge: float, spb: str = "free", crossed: bool = False,
+                 grading: tuple[float, float] = (0.0, 0.0), counts: tuple[int, int] = (0, 0),
+                 name: str = "mobius_probe", folder: Path = Path(".")) -> Scene:
+    """The scene of the film on the band of half-width ``b`` with a tube of radius ``w``
+    (0: the wire) at ``edge`` (or ``counts``: columns, rows); relaxation to 1e-10."""
+    data = {"name": name, "geometry": {"kind": "mobius"}, "mesh": {"edge": edge},
+            "mobius": {"half_width": b, "tube_radius": w, "spb": spb, "crossed": crossed,
+                       "grading_around": grading[0], "grading_across": grading[1],
+                       "columns": counts[0], "rows": counts[1]},
+            "relax": {"tolerance": 1e-10, "max_iterations": 40}}
+    return scene_from_dict(data, folder / f"{name}.toml")
 
 
-def solve(job: MobiusSolve, workdir: Path | None = None, log_path: Path | None = None) -> dict:
-    t0 = time.monotonic()
-    b, w = job.half_width, job.tube_radius
-    tube = mobius_tube(b, w) if w > 0 else None
-    n_u, n_s = job.counts or counts_for_edge(b, w, job.edge)
-    mm = mobius_mesh(b, w, n_u, n_s, job.crossed)
-    mm.mesh.fixed[mm.on_spb] = True
-    if job.start_points is not None:
-        mm.mesh.points[:] = job.start_points
-        if tube is not None and job.start_angles is not None:
-            mm.params[mm.on_spb, 1] = job.start_angles
-            spb = mm.on_spb
-            mm.mesh.points[spb] = tube.surface_point(mm.params[spb, 0], mm.params[spb, 1])
+def solve(scene: Scene, start: FilmStart | None = None) -> dict:
+    """The scene's film relaxed once (from ``start`` if given)."""
     with tempfile.TemporaryDirectory(prefix="mobius-") as tmp:
-        fe = Path(workdir or tmp) / "mobius_tube.fe"
-        fe.write_text(render_mobius(mm, b, w, spb_held=True))
-        ev = Evolver(fe, log_path=log_path, timeout=job.timeout)
-        try:
-            surface = Surface(ev, ())
-            ev.run("hessian_normal_one on")
-            report = _solve_in(job, surface, tube)
-            report["evolver_cpu_s"] = ev.cpu_seconds()
-            surface.close()
-        finally:
-            ev.close()
-    report.update(half_width=b, tube_radius=w, spb=job.spb, counts=[n_u, n_s],
-                  seconds=time.monotonic() - t0)
-    return report
+        fe = Path(tmp) / "film.fe"
+        fe.write_text(datafile(scene, start))
+        return solve_mobius(scene, fe, None, start=start)
 
 
-def _relax(job: MobiusSolve, surface: Surface,
-           method: str = "hessian") -> tuple[Mesh, float, int]:
-    """Relax the interior (SPB fixed): line-searched Newton sweeps, then plain ones (only
-    plain ones with ``method="hessian"``: they follow an unstable film too)."""
-    mesh = surface.export()
-    sweeps, residual = 0, math.inf
-    while sweeps < job.max_sweeps:
-        _, new = surface.relax_and_export(method)
-        sweeps += 1
-        e = new.edges
-        mean_edge = float(np.mean(np.linalg.norm(new.points[e[:, 1]] - new.points[e[:, 0]], axis=1)))
-        change = float(np.max(np.linalg.norm(new.points - mesh.points, axis=1))) / mean_edge
-        mesh = new
-        if method == "hessian":
-            residual = change
-            if residual <= job.tolerance:
-                break
-        elif change <= 1e-4:  # a zero step of the line search is not convergence
-            method = "hessian"
-    return mesh, residual, sweeps
+def row(r: dict, **extra) -> dict:
+    """A report without the film's arrays, for summary.json."""
+    return {**extra, **{k: v for k, v in r.items() if k not in ("points", "spb_angles")}}
 
 
-def _solve_in(job: MobiusSolve, surface: Surface, tube: CurveTube | None) -> dict:
-    mesh, residual, sweeps = _relax(job, surface, "hessian" if job.start_points is not None
-                                    else "hessian_seek")
-    on_spb = mesh.ring > 0
-    loop = spb_loop(mesh, on_spb)
-    newton = 0
-    cos_max = math.nan
-    if tube is not None:
-        while True:
-            c = loop_contact_angles(mesh, loop, tube)
-            cos_max = float(np.abs(c.cos_psi).max())
-            if job.spb == "held" or cos_max < job.cos_tolerance or newton >= job.max_newton:
-                break
-            rh = reduced_hessian(mesh, [WallVertices(tube, loop, c.normal)],
-                                 np.zeros(len(mesh.points), bool))
-            step = rh.newton_step(only=np.isin(rh.owner, loop))
-            where = {v: k for k, v in enumerate(rh.owner)}
-            delta = np.array([step[where[v]] for v in loop])
-            local = np.linalg.norm(mesh.points[np.roll(loop, -1)] - mesh.points[loop], axis=1)
-            delta = np.clip(delta, -0.3 * local, 0.3 * local)
-            target = tube.project(mesh.points[loop] + delta[:, None] * c.normal)
-            params = tube.surface_parameters(target)
-            stmts = [f"set vertex[{i}] p1 {t!r}; set vertex[{i}] p2 {v!r}"
-                     for i, (t, v) in zip(mesh.ids[loop].tolist(), params.tolist())]
-            surface.ev.run(pack_statements(stmts) + "\nrecalc", what="SPB Newton step")
-            mesh, residual, s = _relax(job, surface)
-            sweeps += s
-            newton += 1
-    report = {"area": mesh.area(), "points": mesh.points, "vertices": len(mesh.points), "facets": len(mesh.faces),
-              "relax_residual": residual, "sweeps": sweeps, "spb_newton_steps": newton,
-              "cos_psi_max": cos_max, "spb_vertices": len(loop),
-              "converged": bool(residual <= job.tolerance and
-                                (tube is None or job.spb == "held" or cos_max < job.cos_tolerance))}
-    if tube is not None:
-        v = tube.surface_parameters(mesh.points[loop])[:, 1]
-        report["spb_angles"] = tube.surface_parameters(mesh.points[on_spb])[:, 1]
-        report["spb_angle_min"], report["spb_angle_max"] = float(v.min()), float(v.max())
-        report["spb_gap_max"] = float(np.abs(tube.gap(mesh.points[loop])).max())
-        c = loop_contact_angles(mesh, loop, tube)
-        free = reduced_hessian(mesh, [WallVertices(tube, loop, c.normal)],
-                               np.zeros(len(mesh.points), bool))
-        report["eigenvalues_free"] = free.lowest(3).tolist()
-    held = reduced_hessian(mesh, [], on_spb)
-    report["eigenvalues_held"] = held.lowest(3).tolist()
-    out = surface.ev.run("lowest_eigenvalue")
-    m = re.search(r"@EIG (\S+)", out)
-    report["evolver_eigenvalue_held"] = float(m.group(1)) if m else math.nan
-    return report
-
-
-def continuation(bs: list[float], w: float, edge: float = 0.1, spb: str = "free",
-                 counts: tuple[int, int] | None = None, crossed: bool = False) -> list[dict]:
-    """Follow the film along the half-widths ``bs`` (increasing): each film starts from
-    the one before, moved with the ruled band's change, and is relaxed by plain Newton
-    sweeps, which follow the branch past a loss of stability (the lowest eigenvalue then
-    negative). The mesh is that of the first ``b`` throughout. Stops at the first film
-    that does not converge (past a fold, or Evolver failing)."""
-    counts = counts or counts_for_edge(bs[0], w, edge)
+def continuation(bs: list[float], w: float, edge: float, spb: str = "free",
+                 crossed: bool = False, grading: tuple[float, float] = (0.0, 0.0),
+                 start: dict | None = None, counts: tuple[int, int] | None = None) -> list[dict]:
+    """Follow the film along the half-widths ``bs`` (increasing) on one mesh, the first
+    ``b``'s at ``edge`` (or ``counts``; module docstring); ``start``: the film at
+    ``bs[0]`` (a row of an earlier continuation on this mesh), not solved again. The rows
+    keep the films (``points``); give ``counts`` with ``start``."""
     rows: list[dict] = []
-    prev_b, prev = None, None
+    prev_scene, prev = None, None
+    counts = counts or mobius_scene(bs[0], w, edge).mobius.counts(edge)
+    if start is not None:
+        prev_scene, prev = mobius_scene(bs[0], w, edge, spb, crossed, grading, counts), start
+        rows.append(start)
+        bs = bs[1:]
     for b in bs:
-        start, angles = None, None
+        scene = mobius_scene(b, w, edge, spb, crossed, grading, counts)
+        start = None
         if prev is not None:
-            shift = (mobius_mesh(b, w, *counts, crossed).mesh.points
-                     - mobius_mesh(prev_b, w, *counts, crossed).mesh.points)
-            start, angles = prev["points"] + shift, prev.get("spb_angles")
+            shift = start_mesh(scene).mesh.points - start_mesh(prev_scene).mesh.points
+            start = FilmStart(prev["points"] + shift, prev.get("spb_angles"))
         try:
-            r = solve(MobiusSolve(b, w, edge, counts, spb=spb, start_points=start,
-                                  start_angles=angles, crossed=crossed))
-        except EvolverError as exc:
-            log.info("b = %g: Evolver failed: %s", b, str(exc).splitlines()[0])
+            r = solve(scene, start)
+        except (EvolverError, ValueError) as exc:
+            log.info("b = %g: the solve failed: %s", b, str(exc).splitlines()[0])
             break
         rows.append(r)
+        log.info("w %.3f b %.4f V %5d area %.6f lowest %.4f (held %.4f) crossing %.4f %s", w,
+                 b, r["vertices"], r["area"], r["lowest_eigenvalue"],
+                 (r["eigenvalues_held"] or [math.nan])[0], r["axis_crossing"] or math.nan,
+                 "" if r["converged"] else f"NOT CONVERGED ({r['status']})")
         if not r["converged"]:
             break
-        prev_b, prev = b, r
+        prev_scene, prev = scene, r
     return rows
 
 
-def _plain(r: dict) -> dict:
-    return {k: v for k, v in r.items() if k not in ("points", "spb_angles")}
+def fold(w: float, edge: float, spb: str = "free", coarse: tuple[float, ...] = (0.5, 0.6, 0.65, 0.68),
+         step: float = 0.0025, b_max: float = 0.76, tol: float = 2.5e-4) -> dict:
+    """Where the film's branch ends on one mesh (the first ``b``'s at ``edge``): continued
+    through ``coarse``, then by ``step`` until a film does not converge or ``b_max``;
+    the end bracketed to ``tol`` by bisection from the last film that converged. Near a
+    fold the lowest eigenvalue vanishes as ``sqrt(b_f - b)``: ``b_fold_fit`` is the zero
+    of a line through ``lambda^2`` at the last three films, ``b_fold_fit_in_bracket``
+    whether it falls where the branch ends (a fold) or not (a branch that ends for
+    another reason, or a minimum of the eigenvalue above zero)."""
+    bs = list(coarse) + [round(coarse[-1] + step * k, 10)
+                         for k in range(1, int(round((b_max - coarse[-1]) / step)) + 1)]
+    counts = mobius_scene(bs[0], w, edge).mobius.counts(edge)
+    rows = continuation(bs, w, edge, spb, counts=counts)
+    good = [r for r in rows if r["converged"]]
+    out = {"tube_radius": w, "edge": edge, "spb": spb, "vertices": good[-1]["vertices"],
+           "branch": [row(r) for r in rows]}
+    if len(good) == len(bs):
+        out.update(b_last=good[-1]["half_width"], b_failed=None, b_fold_fit=None,
+                   b_fold_fit_in_bracket=False, **_minimum(good))
+        return out
+    lo, hi = good[-1]["half_width"], rows[len(good)]["half_width"]
+    last = good[-1]
+    while hi - lo > tol:  # from the last film that converged
+        mid = 0.5 * (lo + hi)
+        r = continuation([lo, mid], w, edge, spb, start=last, counts=counts)
+        if len(r) == 2 and r[1]["converged"]:
+            lo, last = mid, r[1]
+            good.append(r[1])
+        else:
+            hi = mid
+    tail = sorted(good, key=lambda r: r["half_width"])[-3:]
+    b = np.array([r["half_width"] for r in tail])
+    lam2 = np.array([r["lowest_eigenvalue"] for r in tail]) ** 2
+    slope, icpt = np.polyfit(b, lam2, 1)
+    b_fit = float(-icpt / slope) if slope < 0 else None
+    out.update(b_last=lo, b_failed=hi, lowest_eigenvalue_last=last["lowest_eigenvalue"],
+               held_eigenvalue_last=last["eigenvalues_held"][0],
+               b_fold_fit=b_fit,
+               b_fold_fit_in_bracket=bool(b_fit is not None and lo - tol <= b_fit <= hi + tol),
+               **_minimum(good))
+    out["branch"] = [row(r) for r in sorted(good, key=lambda r: r["half_width"])]
+    return out
+
+
+def _minimum(films: list[dict]) -> dict:
+    """The smallest lowest eigenvalue along a branch, and where."""
+    k = int(np.argmin([r["lowest_eigenvalue"] for r in films]))
+    return {"lowest_eigenvalue_min": films[k]["lowest_eigenvalue"],
+            "b_at_min": films[k]["half_width"]}
+
+
+def _mesh(text: str) -> tuple[float, float, bool]:
+    """``edge:grading[:crossed]``: a mesh of the neck study."""
+    try:
+        parts = text.split(":")
+        return float(parts[0]), float(parts[1]), len(parts) > 2 and parts[2] == "crossed"
+    except (ValueError, IndexError):
+        raise argparse.ArgumentTypeError(f"expected edge:grading[:crossed], got {text!r}") from None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -218,35 +170,49 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--w", type=float, nargs="+", default=[0.08, 0.04, 0.02, 0.01])
     p.add_argument("--edge", type=float, default=0.05)
     p.add_argument("--widths", type=float, nargs="+",
-                   default=[0.5, 0.6, 0.65, 0.68, 0.7, 0.705, 0.71, 0.715, 0.72, 0.725, 0.73],
+                   default=[0.5, 0.6, 0.65, 0.68, 0.7, 0.71, 0.715, 0.72, 0.725, 0.73],
                    help="half-widths of the continuation (increasing)")
     p.add_argument("--continuation-w", type=float, nargs="+", default=[0.0, 0.05])
+    p.add_argument("--neck-widths", type=float, nargs="*",
+                   default=[0.5, 0.6, 0.65, 0.68, 0.7, 0.71, 0.715, 0.72, 0.725, 0.73])
+    p.add_argument("--neck-meshes", type=_mesh, nargs="*",
+                   default=[(0.05, 0.0, False), (0.05, 0.6, False)],
+                   help="edge:grading[:crossed] (grading both around and across)")
+    p.add_argument("--fold-edges", type=float, nargs="*", default=[0.05, 0.035, 0.025, 0.02],
+                   help="meshes on which the wire's branch is followed to its end")
+    p.add_argument("--fold-tube", type=float, nargs="*", default=[0.05],
+                   help="tube radii whose free-SPB branch is followed to its end")
+    p.add_argument("--fold-tube-edges", type=float, nargs="*", default=[0.025])
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    wire = solve(MobiusSolve(args.b, 0.0, args.edge, spb="held"))
-    limit = [_plain(wire)]
-    log.info("b %.3f wire: area %.6f lowest %.4f (Evolver %.4f)", args.b, wire["area"],
-             wire["eigenvalues_held"][0], wire["evolver_eigenvalue_held"])
+    wire = solve(mobius_scene(args.b, 0.0, args.edge))
+    limit = [row(wire, area_deficit_over_w=None)]
     for w in args.w:
-        for spb in ("free", "held"):
-            r = solve(MobiusSolve(args.b, w, args.edge, spb=spb))
-            limit.append(_plain(r))
-            log.info("b %.3f w %.3f %-4s V %5d area %.6f (wire - area)/w %.4f |cos Psi| %.1e "
-                     "lowest free %s held %.4f", args.b, w, spb, r["vertices"], r["area"],
-                     (wire["area"] - r["area"]) / w, r["cos_psi_max"],
-                     r.get("eigenvalues_free", [math.nan])[0], r["eigenvalues_held"][0])
-    branches = {}
+        r = solve(mobius_scene(args.b, w, args.edge))
+        limit.append(row(r, area_deficit_over_w=(wire["area"] - r["area"]) / w))
+        log.info("b %.3f w %.3f V %5d area %.6f (wire - area)/w %.4f |cos Psi| %.1e lowest "
+                 "free %.4f held %.4f", args.b, w, r["vertices"], r["area"],
+                 (wire["area"] - r["area"]) / w, r["cos_psi_max"], r["eigenvalues_free"][0],
+                 r["eigenvalues_held"][0])
+    branches = []
     for w in args.continuation_w:
-        rows = continuation(args.widths, w, args.edge, "free" if w > 0 else "held")
-        branches[str(w)] = [_plain(r) for r in rows]
-        for r in rows:
-            log.info("w %.3f b %.3f V %5d area %.6f lowest free %s held %.4f converged %s", w,
-                     r["half_width"], r["vertices"], r["area"],
-                     r.get("eigenvalues_free", [math.nan])[0], r["eigenvalues_held"][0],
-                     r["converged"])
+        branches += [row(r, branch=f"w = {w:g}") for r in continuation(args.widths, w, args.edge)]
+    neck = []
+    for edge, g, crossed in args.neck_meshes:
+        rows = continuation(args.neck_widths, 0.0, edge, crossed=crossed, grading=(g, g))
+        neck += [row(r, mesh=f"edge {edge:g}, grading {g:g}" + (", crossed" if crossed else ""),
+                     grading=g, crossed=crossed) for r in rows]
+    folds = [fold(0.0, edge) for edge in args.fold_edges]
+    folds += [fold(w, edge) for w in args.fold_tube for edge in args.fold_tube_edges]
+    for f in folds:
+        log.info("fold: w %g edge %g V %d: branch to b = %.5f (failed at %s), fit %s, lowest "
+                 "min %.4f at b = %.4f", f["tube_radius"], f["edge"], f["vertices"], f["b_last"],
+                 f["b_failed"], f["b_fold_fit"], f["lowest_eigenvalue_min"], f["b_at_min"])
     fmt.make_output_dir(args.out)
-    write_json(args.out / fmt.SUMMARY, {"edge": args.edge, "limit_w_to_zero": limit,
-                                         "continuation": branches})
+    write_json(args.out / fmt.SUMMARY, {
+        "edge": args.edge, "limit_w_to_zero": limit, "continuation": branches, "neck": neck,
+        "folds": [{k: v for k, v in f.items() if k != "branch"} for f in folds],
+        "fold_branches": [dict(r, fold_edge=f["edge"]) for f in folds for r in f["branch"]]})
     print(f"wrote {args.out / fmt.SUMMARY}")
     return 0
 

@@ -7,12 +7,15 @@ the engine) or static (solved once):
 ==================  =======  =================================================  =========================
 ``geometry.kind``   dynamic  what                                               module
 ==================  =======  =================================================  =========================
-``catenoid``        no       a film between two rings (a plate: hemicatenoid),   :mod:`.catenoid`
+``catenoid``        no       a film between two rings (a plate: hemicatenoid;    :mod:`.catenoid`
+                             tubes: rings of wire of finite thickness),
                              relaxed, with its stability
 ``catenoid``        yes      the hemicatenoid's collapse, its pinch and cuts     :mod:`.hemicatenoid`
 ``ring_rod``        yes      an SPB climbing a rod inside a ring                 :mod:`.ring_rod`
 ``ring_rod``        no       the ring-and-rod film with its SPB held             :mod:`.ring_rod`
 ``frame``           no       a film on a fixed frame (Fig 5)                     :mod:`.frame`
+``mobius``          no       the one-sided film on a band's boundary, its SPB    :mod:`.mobius`
+                             on a tube around it (free or held), with stability
 ==================  =======  =================================================  =========================
 
 Adding a system is one module here (registered, and imported below), its scene
@@ -55,4 +58,4 @@ def initial_datafile(scene: Scene) -> str:
 
 
 # the systems register themselves on import
-from orchestrate.systems import catenoid, frame, hemicatenoid, ring_rod  # noqa: E402,F401
+from orchestrate.systems import catenoid, frame, hemicatenoid, mobius, ring_rod  # noqa: E402,F401
