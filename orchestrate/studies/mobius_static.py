@@ -178,11 +178,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--neck-meshes", type=_mesh, nargs="*",
                    default=[(0.05, 0.0, False), (0.05, 0.6, False)],
                    help="edge:grading[:crossed] (grading both around and across)")
-    p.add_argument("--fold-edges", type=float, nargs="*", default=[0.05, 0.035, 0.025, 0.02],
+    p.add_argument("--fold-edges", type=float, nargs="*",
+                   default=[0.05, 0.035, 0.025, 0.02, 0.0175, 0.015],
                    help="meshes on which the wire's branch is followed to its end")
     p.add_argument("--fold-tube", type=float, nargs="*", default=[0.05],
                    help="tube radii whose free-SPB branch is followed to its end")
-    p.add_argument("--fold-tube-edges", type=float, nargs="*", default=[0.025])
+    p.add_argument("--fold-tube-edges", type=float, nargs="*", default=[0.025, 0.02, 0.0175, 0.015])
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     wire = solve(mobius_scene(args.b, 0.0, args.edge))

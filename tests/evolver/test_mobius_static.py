@@ -120,3 +120,27 @@ def test_continuation_follows_the_film_as_the_band_widens():
     lams = [r["eigenvalues_held"][0] for r in rows]
     assert areas == sorted(areas) and lams == sorted(lams, reverse=True)
     assert lams[-1] > 0
+
+
+def test_held_on_the_tube_is_the_wire_film_of_the_narrower_band():
+    """Held where the start puts it (v = pi, the tube's side facing the band) the SPB is
+    C - w m, the boundary of the band of half-width b - w: the film is the wire's film of
+    that band on the same mesh, to the relaxation's tolerance (so the held family loses
+    stability w further out in b than the wire's)."""
+    held = solve(mobius_scene(0.55, 0.05, 0.1, "held"))
+    wire = solve(mobius_scene(0.5, 0.0, 0.1))
+    assert held["vertices"] == wire["vertices"]
+    assert held["area"] == pytest.approx(wire["area"], rel=1e-9)
+    assert held["eigenvalues_held"][0] == pytest.approx(wire["eigenvalues_held"][0], rel=1e-6)
+
+
+def test_a_band_with_three_half_twists_has_a_one_sided_film_too():
+    """Its boundary is a trefoil knot (b = 0.3, edge 0.1): the film relaxes, its free SPB
+    meets the tube at right angles, it is stable (free below held, both positive)."""
+    scene = scene_from_dict({"geometry": {"kind": "mobius"}, "mesh": {"edge": 0.1},
+                             "mobius": {"half_width": 0.3, "tube_radius": 0.05,
+                                        "half_twists": 3},
+                             "relax": {"tolerance": 1e-10, "max_iterations": 40}}, "k3.toml")
+    r = solve(scene)
+    assert r["converged"] and r["cos_psi_max"] < 1e-8 and r["spb_gap_max"] < 1e-12
+    assert 0 < r["eigenvalues_free"][0] < r["eigenvalues_held"][0]
