@@ -62,8 +62,11 @@ def solve(scene: Scene, start: FilmStart | None = None) -> dict:
 
 
 def row(r: dict, **extra) -> dict:
-    """A report without the film's arrays, for summary.json."""
-    return {**extra, **{k: v for k, v in r.items() if k not in ("points", "spb_angles")}}
+    """A report without the film's arrays, for summary.json, with the lowest eigenvalue
+    with the SPB free and held as numbers of their own (for the tables)."""
+    first = {f"lowest_{k}": (r.get(f"eigenvalues_{k}") or [None])[0] for k in ("free", "held")}
+    return {**extra, **first,
+            **{k: v for k, v in r.items() if k not in ("points", "spb_angles")}}
 
 
 def continuation(bs: list[float], w: float, edge: float, spb: str = "free",
