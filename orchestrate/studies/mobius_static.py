@@ -17,7 +17,8 @@ decreasing radius at one ``b``), ``continuation`` (one row per branch and ``b``)
 ``neck`` (one row per mesh and ``b``: the wire's film on meshes graded towards its neck,
 with the lowest eigenvalue and where its mode peaks), ``folds`` (per mesh: where the
 branch, followed in small steps, ends, and the fit of its lowest eigenvalue's zero,
-:func:`fold`) and ``fold_branches`` (their films).
+:func:`fold`), ``fold_extrapolation`` (the threshold extrapolated in the edge,
+:func:`fold_extrapolation`) and ``fold_branches`` (their films).
 """
 
 from __future__ import annotations
@@ -149,6 +150,32 @@ def fold(w: float, edge: float, spb: str = "free", coarse: tuple[float, ...] = (
     return out
 
 
+def fold_extrapolation(folds: list[dict]) -> list[dict]:
+    """Per tube radius, the fold ``b_f(h) = b_f + C h^2`` through the fits of the meshes
+    that fold (least squares, ``h`` the edge), and the same with the order ``p`` free
+    when four or more meshes fold: the continuum's threshold and how far the assumed
+    order moves it."""
+    from scipy.optimize import curve_fit
+
+    out = []
+    for w in sorted({f["tube_radius"] for f in folds}):
+        fits = [(f["edge"], f["b_fold_fit"]) for f in folds
+                if f["tube_radius"] == w and f["b_fold_fit_in_bracket"]]
+        if len(fits) < 2:
+            out.append({"tube_radius": w, "meshes": len(fits), "b_fold": None})
+            continue
+        h, b = np.array(fits).T
+        (b0, c), _ = curve_fit(lambda x, b0, c: b0 + c * x ** 2, h, b)
+        row = {"tube_radius": w, "meshes": len(fits), "edges": h.tolist(), "b_fold": float(b0),
+               "c_h2": float(c), "b_finest": float(b[np.argmin(h)])}
+        if len(fits) >= 4:
+            (b1, c1, p1), _ = curve_fit(lambda x, b0, c, p: b0 + c * x ** p, h, b,
+                                        p0=[b0, c, 2.0], maxfev=20000)
+            row.update(b_fold_free_order=float(b1), order=float(p1))
+        out.append(row)
+    return out
+
+
 def _minimum(films: list[dict]) -> dict:
     """The smallest lowest eigenvalue along a branch, and where."""
     k = int(np.argmin([r["lowest_eigenvalue"] for r in films]))
@@ -216,6 +243,7 @@ def main(argv: list[str] | None = None) -> int:
     write_json(args.out / fmt.SUMMARY, {
         "edge": args.edge, "limit_w_to_zero": limit, "continuation": branches, "neck": neck,
         "folds": [{k: v for k, v in f.items() if k != "branch"} for f in folds],
+        "fold_extrapolation": fold_extrapolation(folds),
         "fold_branches": [dict(r, fold_edge=f["edge"]) for f in folds for r in f["branch"]]})
     print(f"wrote {args.out / fmt.SUMMARY}")
     return 0
