@@ -107,24 +107,28 @@ def continuation(bs: list[float], w: float, edge: float, spb: str = "free",
 
 
 def fold(w: float, edge: float, spb: str = "free", coarse: tuple[float, ...] = (0.5, 0.6, 0.65, 0.68),
-         step: float = 0.0025, b_max: float = 0.76, tol: float = 2.5e-4) -> dict:
+         step: float = 0.0025, b_max: float = 0.76, tol: float = 2.5e-4,
+         keep_last: bool = False) -> dict:
     """Where the film's branch ends on one mesh (the first ``b``'s at ``edge``): continued
     through ``coarse``, then by ``step`` until a film does not converge or ``b_max``;
     the end bracketed to ``tol`` by bisection from the last film that converged. Near a
     fold the lowest eigenvalue vanishes as ``sqrt(b_f - b)``: ``b_fold_fit`` is the zero
     of a line through ``lambda^2`` at the last three films, ``b_fold_fit_in_bracket``
     whether it falls where the branch ends (a fold) or not (a branch that ends for
-    another reason, or a minimum of the eigenvalue above zero)."""
+    another reason, or a minimum of the eigenvalue above zero). ``keep_last``: the last
+    film that converged (with its ``points``) as ``last_film``, the mesh as ``counts``."""
     bs = list(coarse) + [round(coarse[-1] + step * k, 10)
                          for k in range(1, int(round((b_max - coarse[-1]) / step)) + 1)]
     counts = mobius_scene(bs[0], w, edge).mobius.counts(edge)
     rows = continuation(bs, w, edge, spb, counts=counts)
     good = [r for r in rows if r["converged"]]
     out = {"tube_radius": w, "edge": edge, "spb": spb, "vertices": good[-1]["vertices"],
-           "branch": [row(r) for r in rows]}
+           "counts": list(counts), "branch": [row(r) for r in rows]}
     if len(good) == len(bs):
         out.update(b_last=good[-1]["half_width"], b_failed=None, b_fold_fit=None,
                    b_fold_fit_in_bracket=False, **_minimum(good))
+        if keep_last:
+            out["last_film"] = good[-1]
         return out
     lo, hi = good[-1]["half_width"], rows[len(good)]["half_width"]
     last = good[-1]
@@ -147,6 +151,8 @@ def fold(w: float, edge: float, spb: str = "free", coarse: tuple[float, ...] = (
                b_fold_fit_in_bracket=bool(b_fit is not None and lo - tol <= b_fit <= hi + tol),
                **_minimum(good))
     out["branch"] = [row(r) for r in sorted(good, key=lambda r: r["half_width"])]
+    if keep_last:
+        out["last_film"] = last
     return out
 
 

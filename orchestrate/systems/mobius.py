@@ -161,7 +161,7 @@ def solve_mobius(scene: Scene, path: Path, log_path: Path | None,
     return report
 
 
-def _relax(scene: Scene, surface: Surface, plain: bool) -> tuple[Mesh, float, int]:
+def relax_interior(scene: Scene, surface: Surface, plain: bool) -> tuple[Mesh, float, int]:
     """Relax the interior with the SPB held (module docstring): returns the film, the
     last sweep's largest vertex move in mean edges and the sweeps."""
     r = scene.relax
@@ -188,7 +188,7 @@ def _relax(scene: Scene, surface: Surface, plain: bool) -> tuple[Mesh, float, in
 
 def _solve_in(scene: Scene, surface: Surface, tube: CurveTube | None, plain: bool) -> dict:
     m = scene.mobius
-    mesh, residual, sweeps = _relax(scene, surface, plain)
+    mesh, residual, sweeps = relax_interior(scene, surface, plain)
     on_spb = mesh.ring > 0
     loop = spb_loop(mesh, on_spb)
     newton, cos_max = 0, math.nan
@@ -205,11 +205,8 @@ def _solve_in(scene: Scene, surface: Surface, tube: CurveTube | None, plain: boo
         local = np.linalg.norm(mesh.points[np.roll(loop, -1)] - mesh.points[loop], axis=1)
         delta = np.clip(delta, -0.3 * local, 0.3 * local)  # at most 0.3 edges a step
         target = tube.project(mesh.points[loop] + delta[:, None] * c.normal)
-        params = tube.surface_parameters(target)
-        stmts = [f"set vertex[{i}] p1 {t!r}; set vertex[{i}] p2 {v!r}"
-                 for i, (t, v) in zip(mesh.ids[loop].tolist(), params.tolist())]
-        surface.ev.run(pack_statements(stmts) + "\nrecalc", what="SPB Newton step")
-        mesh, residual, s = _relax(scene, surface, plain=True)
+        set_spb(surface, mesh.ids[loop], tube.surface_parameters(target), "SPB Newton step")
+        mesh, residual, s = relax_interior(scene, surface, plain=True)
         sweeps += s
         newton += 1
     converged = residual <= scene.relax.tolerance and (
@@ -218,7 +215,7 @@ def _solve_in(scene: Scene, surface: Surface, tube: CurveTube | None, plain: boo
               "facets": len(mesh.faces), "relax_residual": residual, "sweeps": sweeps,
               "spb_newton_steps": newton, "cos_psi_max": cos_max if tube else None,
               "spb_vertices": len(loop), "converged": bool(converged),
-              "axis_crossing": _axis_crossing(mesh)}
+              "axis_crossing": axis_crossing(mesh)}
     report["_loop"] = (mesh, loop)
     if not converged:  # a film that ran away (past a fold): its spectrum says nothing
         report.update(lowest_eigenvalue=math.nan, eigenvalues_held=[], mode_peak=None,
@@ -249,7 +246,14 @@ def _solve_in(scene: Scene, surface: Surface, tube: CurveTube | None, plain: boo
     return report
 
 
-def _axis_crossing(mesh: Mesh) -> float | None:
+def set_spb(surface: Surface, ids: np.ndarray, params: np.ndarray, what: str) -> None:
+    """Put the SPB vertices ``ids`` at the tube parameters ``params`` (rows ``U, v``)."""
+    stmts = [f"set vertex[{i}] p1 {t!r}; set vertex[{i}] p2 {v!r}"
+             for i, (t, v) in zip(ids.tolist(), params.tolist())]
+    surface.ev.run(pack_statements(stmts) + "\nrecalc", what=what)
+
+
+def axis_crossing(mesh: Mesh) -> float | None:
     """Where the film crosses the negative ``x`` axis nearest the axis, as a distance
     from it (R): the middle of the band at ``u = pi``, where the standard band's film
     forms its neck as the band widens (None if it does not cross there)."""

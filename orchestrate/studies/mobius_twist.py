@@ -1,0 +1,246 @@
+"""Past the instability, towards the reconnection: the one-sided film on its tube with its
+SPB moved by the friction law, quasi-statically (a prototype outside the step engine).
+
+Usage: ``python -m orchestrate.studies.mobius_twist [--out runs/mobius_twist] [--w 0.02]
+[--edge 0.025] [--beyond 0.002] [--n 1] [--dt 0.002] [--steps 2000]`` (``make
+mobius-twist``).
+
+The quasi-static friction model needs a film that is stable with its SPB held and
+unstable with it free. The free film's branch, followed in the band's half-width ``b``
+on one mesh (:func:`orchestrate.studies.mobius_static.fold`), ends at a fold ``b_f``
+where its lowest eigenvalue with the SPB free vanishes while the same film with its SPB
+held keeps a positive one. The run takes that film, widens the frame to ``b_f +
+beyond`` with the SPB held (past the fold no free film exists; held, the film is
+stable), and then, at that frame, repeats: measure ``cos Psi`` along the SPB
+(:func:`orchestrate.physics.spb_loop.loop_contact_angles`), move every SPB vertex by
+``v dt`` along its in-wall normal on the tube (``v = sign(c) |c|^(1/n)`` in ``v0``,
+:class:`analysis.kernel.friction.PowerLaw`), carry the free vertices near it along
+(:func:`orchestrate.physics.remesh.carry_along`), relax the interior with the SPB held
+(:func:`orchestrate.systems.mobius.relax_interior`), record. Explicit Euler, lengths in
+``R``, times in ``R/v0``.
+
+Each step records the area, the dissipation balance ``dA ~ -dt sum v cos(Psi) l``, the
+range of ``cos Psi``, the SPB's angles around the tube (its twist), the linking number
+of the SPB with the centre curve (:func:`orchestrate.physics.linking.linking_number`:
+-2 while the film is a Möbius strip), the film's crossing of the -x axis, the smallest
+distance between two non-neighbouring segments of the SPB and between two sheets of the
+film (vertices more than :data:`RINGS` rings apart), the smallest facet angle; every
+``--check-every`` steps the lowest eigenvalue with the SPB held. The run stops at the
+first event: two SPB segments meeting (closer than ``--meet`` local SPB edges), two
+sheets touching (closer than ``--touch`` mean edges), the held film losing stability,
+the relaxation failing, or ``--steps``. What happens after (the reconnection that makes
+the film two-sided) is not modelled: the run says which event it reached and how.
+
+Writes ``timeseries.csv`` (one row per step) and ``summary.json`` (the start, the
+event, the last row).
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.spatial import cKDTree
+
+from analysis import runformat as fmt
+from analysis.kernel.friction import PowerLaw, parse_exponent
+from orchestrate.evolver.session import Session
+from orchestrate.files import write_json
+from orchestrate.paths import RUNS, command_file
+from orchestrate.physics.area_hessian import reduced_hessian
+from orchestrate.physics.linking import linking_number
+from orchestrate.physics.mesh import Mesh, facet_angles
+from orchestrate.physics.remesh import carry_along
+from orchestrate.physics.spb_loop import loop_contact_angles, spb_loop
+from orchestrate.run.rundir import CsvLog
+from orchestrate.studies.mobius_static import fold, mobius_scene
+from orchestrate.systems.mobius import (FilmStart, axis_crossing, datafile, relax_interior,
+                                        set_spb, start_mesh)
+
+log = logging.getLogger(__name__)
+
+#: Two vertices of the film this many edge rings apart or more belong to different sheets.
+RINGS = 4
+
+COLUMNS = ["step", "t", "area", "area_change", "predicted_change", "cos_psi_min",
+           "cos_psi_max", "spb_angle_min", "spb_angle_max", "linking", "axis_crossing",
+           "spb_self_distance", "sheet_distance", "min_angle_deg", "held_eigenvalue",
+           "relax_residual", "sweeps", "carried"]
+
+
+def spb_self_distance(points: np.ndarray, loop: np.ndarray, skip: int = 3) -> float:
+    """The smallest distance between two SPB vertices more than ``skip`` apart along the
+    closed loop (R): two segments of the SPB meeting on the tube."""
+    p = points[loop]
+    d = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=2)
+    k = len(loop)
+    i, j = np.indices((k, k))
+    apart = np.minimum(np.abs(i - j), k - np.abs(i - j)) > skip
+    return float(d[apart].min()) if apart.any() else math.inf
+
+
+def sheet_distance(mesh: Mesh, radius: float, rings: int = RINGS) -> float:
+    """The smallest distance, below ``radius`` (else inf), between two vertices of the
+    film at least ``rings`` edge rings apart in the mesh (R): two sheets touching."""
+    pairs = cKDTree(mesh.points).query_pairs(radius, output_type="ndarray")
+    if len(pairs) == 0:
+        return math.inf
+    e = mesh.edges
+    n = len(mesh.points)
+    adj = sp.coo_matrix((np.ones(2 * len(e)), (np.r_[e[:, 0], e[:, 1]], np.r_[e[:, 1], e[:, 0]])),
+                        shape=(n, n)).tocsr()
+    near = sp.identity(n, format="csr")
+    for _ in range(rings - 1):  # vertices within rings - 1 edges of each other
+        near = ((near + near @ adj) > 0).astype(float)
+    close = np.asarray(near[pairs[:, 0], pairs[:, 1]]).ravel() > 0
+    far = pairs[~close]
+    if len(far) == 0:
+        return math.inf
+    return float(np.linalg.norm(mesh.points[far[:, 0]] - mesh.points[far[:, 1]], axis=1).min())
+
+
+def run(out: Path, w: float, edge: float, beyond: float, n: str, dt: float, steps: int,
+        check_every: int = 20, meet: float = 0.5, touch: float = 0.5,
+        carry_length: float = 0.1) -> dict:
+    """The run of the module docstring into ``out``; returns its summary."""
+    t0 = time.monotonic()
+    branch = fold(w, edge, keep_last=True)
+    last = branch.pop("last_film")
+    if branch["b_failed"] is None:
+        raise RuntimeError(f"w = {w}, edge {edge}: the free film's branch does not end below "
+                           f"b = {branch['b_last']}: no fold on this mesh to start beyond")
+    b_f, counts = branch["b_last"], branch["counts"]
+    b = b_f + beyond
+    fold_scene = mobius_scene(b_f, w, edge, "held", counts=counts)
+    scene = mobius_scene(b, w, edge, "held", counts=counts)
+    shift = start_mesh(scene).mesh.points - start_mesh(fold_scene).mesh.points
+    start = FilmStart(last["points"] + shift, last["spb_angles"])
+    tube = scene.mobius.tube()
+    law = PowerLaw(parse_exponent(n))
+    curve = tube.curve.position(np.linspace(0, tube.curve.period, 2000, endpoint=False))
+    fmt.make_output_dir(out)
+    series = CsvLog(out / fmt.TIMESERIES, COLUMNS, flush_every=1)
+    summary = {"tube_radius": w, "edge": edge, "fold": {k: v for k, v in branch.items()
+                                                        if k != "branch"},
+               "b": b, "n": n, "dt": dt, "event": "steps", "status": "ok"}
+    with tempfile.TemporaryDirectory(prefix="twist-") as tmp:
+        fe = Path(tmp) / "film.fe"
+        fe.write_text(datafile(scene, start))
+        session = Session(fe, (), out / fmt.EVOLVER_LOG, wall=None, timeout=600.0)
+        try:
+            surface = session.surface
+            surface.ev.run("hessian_normal_one on")
+            surface.ev.run(f'quietload on; read "{command_file(tube.commands)}"')
+            surface.ev.run("fix_spb")
+            mesh, residual, sweeps = relax_interior(scene, surface, plain=True)
+            loop = spb_loop(mesh, mesh.ring > 0)
+            held = _held_eigenvalue(mesh)
+            summary.update(start_area=mesh.area(), start_held_eigenvalue=held,
+                           start_relax_residual=residual)
+            log.info("b_f %.5f -> b %.5f: held film residual %.2e, lowest held eigenvalue "
+                     "%.4f", b_f, b, residual, held)
+            if not (residual <= scene.relax.tolerance and held > 0):
+                summary.update(event="no stable held film", status="failed")
+                return _finish(out, summary, series, t0)
+            for step in range(1, steps + 1):
+                row, mesh, event = _step(scene, surface, mesh, loop, tube, law, dt, curve,
+                                         carry_length, meet, touch, step,
+                                         step % check_every == 0)
+                series.write(row)
+                summary["last"] = row
+                if step % 10 == 0 or event:
+                    log.info("step %d t %.4f area %.6f cos [%.3g, %.3g] v [%.3f, %.3f] Lk %.3f "
+                             "spb %.3g sheets %.3g %s", step, row["t"], row["area"],
+                             row["cos_psi_min"], row["cos_psi_max"], row["spb_angle_min"],
+                             row["spb_angle_max"], row["linking"], row["spb_self_distance"],
+                             row["sheet_distance"], event or "")
+                if event:
+                    summary.update(event=event, event_step=step, event_t=row["t"])
+                    break
+        finally:
+            session.close()
+    return _finish(out, summary, series, t0)
+
+
+def _held_eigenvalue(mesh: Mesh) -> float:
+    return float(reduced_hessian(mesh, [], mesh.ring > 0).lowest(1)[0])
+
+
+def _step(scene, surface, mesh: Mesh, loop: np.ndarray, tube, law: PowerLaw, dt: float,
+          curve: np.ndarray, carry_length: float, meet: float, touch: float, step: int,
+          check: bool) -> tuple[dict, Mesh, str]:
+    """One explicit Euler step of the SPB and the relaxation after it."""
+    c = loop_contact_angles(mesh, loop, tube)
+    v = law.speed(c.cos_psi)
+    p = mesh.points[loop]
+    target = tube.project(p + (v * dt)[:, None] * c.normal)
+    predicted = -dt * float(np.sum(law.dissipation(c.cos_psi) * c.length))
+    carry = carry_along(mesh, loop, target - p, carry_length)
+    area = mesh.area()
+    set_spb(surface, mesh.ids[loop], tube.surface_parameters(target), f"SPB step {step}")
+    if len(carry.index):
+        surface.set_positions(mesh.ids[carry.index], mesh.points[carry.index] + carry.displacement)
+    new, residual, sweeps = relax_interior(scene, surface, plain=True)
+    c = loop_contact_angles(new, loop, tube)
+    angles = tube.surface_parameters(new.points[loop])[:, 1]
+    spb_edge = float(np.mean(c.length))
+    edges = new.edges
+    mean_edge = float(np.mean(np.linalg.norm(new.points[edges[:, 1]] - new.points[edges[:, 0]],
+                                             axis=1)))
+    held = _held_eigenvalue(new) if check else math.nan
+    row = {"step": step, "t": step * dt, "area": new.area(), "area_change": new.area() - area,
+           "predicted_change": predicted, "cos_psi_min": float(c.cos_psi.min()),
+           "cos_psi_max": float(c.cos_psi.max()), "spb_angle_min": float(angles.min()),
+           "spb_angle_max": float(angles.max()),
+           "linking": linking_number(curve, new.points[loop]),
+           "axis_crossing": axis_crossing(new) or math.nan,
+           "spb_self_distance": spb_self_distance(new.points, loop),
+           "sheet_distance": sheet_distance(new, 2 * touch * mean_edge),
+           "min_angle_deg": float(facet_angles(new).min()), "held_eigenvalue": held,
+           "relax_residual": residual, "sweeps": sweeps, "carried": len(carry.index)}
+    event = ""
+    if not (residual <= scene.relax.tolerance and np.isfinite(new.points).all()):
+        event = "relaxation failed"
+    elif row["spb_self_distance"] < meet * spb_edge:
+        event = "two SPB segments meet"
+    elif row["sheet_distance"] < touch * mean_edge:
+        event = "two sheets touch"
+    elif check and held <= 0:
+        event = "the held film loses stability"
+    return row, new, event
+
+
+def _finish(out: Path, summary: dict, series: CsvLog, t0: float) -> dict:
+    series.close()
+    summary["wall_s"] = time.monotonic() - t0
+    write_json(out / fmt.SUMMARY, summary)
+    return summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m orchestrate.studies.mobius_twist",
+                                description=__doc__.split("\n")[0])
+    p.add_argument("--out", type=Path, default=RUNS / "mobius_twist")
+    p.add_argument("--w", type=float, default=0.02)
+    p.add_argument("--edge", type=float, default=0.025)
+    p.add_argument("--beyond", type=float, default=0.002)
+    p.add_argument("--n", default="1")
+    p.add_argument("--dt", type=float, default=0.002)
+    p.add_argument("--steps", type=int, default=2000)
+    p.add_argument("--check-every", type=int, default=20)
+    args = p.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    s = run(args.out, args.w, args.edge, args.beyond, args.n, args.dt, args.steps,
+            args.check_every)
+    print(f"{s['event']} (wrote {args.out / fmt.SUMMARY})")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
