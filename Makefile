@@ -64,7 +64,7 @@ TABLE1 := hemicatenoid_n12_s5 hemicatenoid_n23_s5 hemicatenoid_n1_s5 hemicatenoi
         figures figures-quick fig5 fig6 fig7 fig8 table1 movie rod-figure stl gallery gallery-all \
         critical bench-relax bench-cost bench-peer psi-remesh bench-naive accuracy separation bench \
         rod-convergence sweep fit vtk golden smoke clean clobber need-% lamella-figure \
-        lamella-convergence lamella-sweep
+        lamella-convergence lamella-sweep tube-catenoid mobius
 
 help: ## list the targets
 	@grep -hE '^[a-zA-Z0-9_.-]+:.*## ' $(MAKEFILE_LIST) | \
@@ -249,6 +249,16 @@ $(OUT)/bench/relax.csv: $(CODE) | setup
 	@$(call claim,$(@D),output)
 	$(PY) -m orchestrate.studies.bench_relax --out $(@D) $(if $(SMOKE),--edges 0.1 0.07)
 
+tube-catenoid: $(OUT)/tube_catenoid/summary.json ## the film between tubes (rings of wire of finite thickness) against the exact film: convergence and d_c(w) (~15 CPU s)
+$(OUT)/tube_catenoid/summary.json: $(CODE) | setup
+	@$(call claim,$(@D),output)
+	$(PY) -m orchestrate.studies.tube_catenoid --out $(@D) $(if $(SMOKE),--edges 0.1 0.05 --cases 0.6:0.1 --critical 0.05 --critical-edges 0.1 0.05 --tol 1e-4)
+
+mobius: $(OUT)/mobius_static/summary.json ## the Moebius film on its tube: w -> 0, continuation in the band's half-width, where its branch ends (~20 CPU min)
+$(OUT)/mobius_static/summary.json: $(CODE) | setup
+	@$(call claim,$(@D),output)
+	$(PY) -m orchestrate.studies.mobius_static --out $(@D) $(if $(SMOKE),--edge 0.1 --w 0.08 --widths 0.5 0.6 --continuation-w 0.0 --neck-widths --fold-edges --fold-tube)
+
 bench-cost: $(OUT)/bench/cost.csv ## CPU per step against vertex count, the floor, Python's fixed and per-vertex parts, the scenes (~15 CPU min)
 $(OUT)/bench/cost.csv: $(CODE) | setup
 	@$(call claim,$(@D),output)
@@ -321,7 +331,7 @@ $(OUT)/lamella_sweep/table.md: $(OUT)/lamella_sweep/sweep.csv $(ANALYSIS)
 SMOKED := help venv evolver setup check render run demo fig6 fig7 fig8 table1 fig5 \
           rod-figure lamella-figure stl movie figures figures-quick gallery fit vtk sweep \
           critical bench-relax bench-cost bench-peer psi-remesh bench-naive bench rod-convergence \
-          lamella-convergence accuracy separation lamella-sweep \
+          lamella-convergence accuracy separation lamella-sweep tube-catenoid mobius \
           gallery-all test-fast physics stress clean
 NOT_SMOKED := test clobber golden smoke
 WHY_NOT_SMOKED_test := the whole suite: CI runs it just before the smoke (and it holds the golden test)

@@ -40,6 +40,10 @@ BASE = QUICK.replace('preset = "draft"', 'name = "hostile"\npreset = "draft"')
 LAMELLA = (ROOT / "runs" / "lamella_flux_n23_quick.toml").read_text().replace(
     'preset = "draft"', 'name = "hostile"\npreset = "draft"')
 PILLAR = "\n[pillar]\nradius = 0.5\nposition = 2.5\n"
+#: The film between rings of wire of finite thickness (tubes), static.
+TUBES = (ROOT / "runs" / "tube_catenoid_static.toml").read_text()
+#: The one-sided film on a tube around the standard Moebius band's boundary, static.
+MOBIUS = (ROOT / "runs" / "mobius_static.toml").read_text()
 
 
 @dataclass
@@ -227,6 +231,26 @@ CASES: list[Case] = [
         "run", "{s}", "--out", "{w}/r", make=scene(lamella(
             'kind = "flux"\nspeed = 0.2', 'kind = "pressure"\npressure = 4.0'))), 2,
          ["{w}/s.toml", "drive.pressure", "blows through"]),
+    # -- rings of wire of finite thickness (tubes) ---------------------------------------
+    check(TUBES.replace("tube_radius = 0.1", "tube_radius = 0.6"), "rings.tube_radius",
+          "tubes touch"),
+    check(TUBES.replace("tube_radius = 0.1", "tube_radius = 1.0"), "rings.tube_radius",
+          "[0, 1)"),
+    check(TUBES.replace("half_separation = 0.6", "half_separation = 0.67"),
+          "geometry.half_separation", "fold d_c"),
+    check(TUBES.replace('["x", "y", "z"]', '["x", "z"]') + "\n[plate]\nthickness = 0.008\n",
+          "plate", "pass through both wires"),
+    # -- a tube around a closed curve (the Moebius film's wire) -------------------------
+    check(MOBIUS.replace("tube_radius = 0.05", "tube_radius = 0.5"), "mobius.tube_radius",
+          "half the distance between the curve's strands"),
+    check(MOBIUS.replace("half_width = 0.5", "half_width = 0.7").replace(
+        "tube_radius = 0.05", "tube_radius = 0.66"), "mobius.tube_radius",
+          "smallest radius of curvature"),
+    check(MOBIUS.replace('spb = "free"', 'spb = "free"\nhalf_twists = 1.5'),
+          "mobius.half_twists", "not closed"),
+    check(MOBIUS.replace('spb = "free"', 'spb = "free"\nhalf_twists = 2'),
+          "mobius.half_twists", "intersects itself"),
+    check(MOBIUS + "\n[plate]\nthickness = 0.008\n", "plate", "the wire is the wall"),
     # -- sizes and numerical keys -----------------------------------------------------------
     check(add("mesh", "edge = 1e-4\nedge_min = 1e-5"), "mesh.edge", "max_vertices"),
     check(add("mesh", "edge_min = 1e-4\nedge_max = 0.002"), "mesh.edge_max", "max_vertices"),

@@ -46,6 +46,8 @@ FRAME_FILM = "frame_film.dmp"  # a frame's relaxed film (an Evolver dump)
 FRAME_STL = "frame.stl"  # a frame as a printable tube (binary STL, lengths in R)
 CONTACT_FILM = "contact.fe"  # a lamella just after it touched the pillar (its SPB born)
 JUNCTION_FILM = "junction.fe"  # ... just after its SPBs on the plate and the pillar joined
+MOBIUS_FILM = "mobius_film.dmp"  # a Möbius film's relaxed film (an Evolver dump)
+MOBIUS_SPB = "spb_loop.csv"  # a Möbius film's closed SPB on its tube (MOBIUS_SPB_COLUMNS)
 
 #: A sweep's directory (``python -m orchestrate sweep``): one run directory per case,
 #: and these two files.
@@ -60,7 +62,7 @@ MARKER = ".spb-output"
 #: Files a fresh start (``--force``) removes; the snapshot directory is emptied too.
 RUN_OUTPUTS = (TIMESERIES, SPB, SNAPSHOTS, SUMMARY, CHECKPOINT_STATE, CHECKPOINT_FILM,
                EVOLVER_LOG, RUN_LOG, META, PINCHED, ZIPPED, REMESHED, REFERENCE, CONTOUR,
-               FRAME_FILM, FRAME_STL, CONTACT_FILM, JUNCTION_FILM)
+               FRAME_FILM, FRAME_STL, CONTACT_FILM, JUNCTION_FILM, MOBIUS_FILM, MOBIUS_SPB)
 
 
 def marker_kind(directory: Path | str) -> str | None:

@@ -49,9 +49,10 @@ class Cell:
         """``h`` in the user's length unit: every length of the run is in it."""
         return self.gap
 
-    def wall(self) -> Wall:
+    def wall(self, half_separation: float = 0.0) -> Wall:
         """The plate ``y = 0`` (lengths in ``h``), which carries the lamella's SPB; the
-        plate ``y = h`` is its mirror image across mid-gap."""
+        plate ``y = h`` is its mirror image across mid-gap. (``half_separation``, the
+        rings' of :data:`orchestrate.scene.sections.WALL_SECTIONS`: no ring here.)"""
         return Plane(0.0)
 
     def mirrors(self) -> dict[str, MirrorPlane]:
@@ -93,8 +94,9 @@ class Pillar:
                                 "velocities projected on the foot)",
                        lambda s: s in JUNCTION_LAWS)
 
-    def wall(self) -> Wall:
-        """The pillar's surface, on which its SPB lies once the film touches it."""
+    def wall(self, half_separation: float = 0.0) -> Wall:
+        """The pillar's surface, on which its SPB lies once the film touches it (no ring:
+        ``half_separation`` as for the cell)."""
         return UprightCylinder(self.radius, 0.0, self.position)
 
 

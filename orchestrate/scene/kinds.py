@@ -14,9 +14,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from orchestrate.physics.catenoid import catenoid
+from orchestrate.physics.catenoid import D_CRITICAL, catenoid
 from orchestrate.physics.hele_shaw_mesh import grid_counts
 from orchestrate.physics.ring_rod import existence_limit, exists
+from orchestrate.physics.space_curve import CurveError, check_closed, thickness
+from orchestrate.scene.rings import max_half_separation
 from orchestrate.scene.sections import GEOMETRY_KINDS, Scene, SceneError
 
 
@@ -36,9 +38,14 @@ class Kind:
 
 
 def _catenoid(s: Scene) -> None:
-    """A hemicatenoid must start with its neck wider than the pinch radius; an exact
-    catenoid start needs the plate that holds its SPB."""
+    """A catenoid exists at the half-separation (up to the fold of its rings, of zero or
+    finite thickness); a hemicatenoid must start with its neck wider than the pinch
+    radius; an exact catenoid start needs the plate that holds its SPB."""
     p = s.path
+    if s.rings is not None and s.rings.thick:
+        _tubes(s)
+    else:
+        _within_fold(s, D_CRITICAL, "rings of wire of zero thickness")
     if s.dynamic and s.plate is not None:
         neck = catenoid(s.geometry.half_separation, s.geometry.branch).neck_radius
         if s.stop.pinch_radius >= neck:
@@ -46,6 +53,48 @@ def _catenoid(s: Scene) -> None:
                                                      f"{neck:.4f} R", s.stop.pinch_radius)
     if s.geometry.start == "exact_catenoid" and s.plate is None:
         _exact_start_refused(s)
+
+
+def _within_fold(s: Scene, d_max: float, what: str) -> None:
+    if s.geometry.half_separation > d_max:
+        raise SceneError(s.path, "geometry.half_separation", f"at most {d_max:.7f}, the "
+                         f"fold d_c of the film between {what} (no film spans them beyond "
+                         "it)", s.geometry.half_separation)
+
+
+def _tubes(s: Scene) -> None:
+    """Rings of wire of finite thickness (``[rings] tube_radius = w > 0``): the tubes
+    apart (``w < d``), a free film between them (``d <= d_c(w)``), nothing through the
+    wire (no plate, no rod), the film stored above the mirror z = 0 (one tube carries
+    its SPB) and within x = 0 or y = 0 (an SPB with ends), and a static solve."""
+    p, w, d = s.path, s.rings.tube_radius, s.geometry.half_separation
+    if w >= d:
+        raise SceneError(p, "rings.tube_radius", f"less than geometry.half_separation = "
+                         f"{d:g} (the tubes' centre circles are 2d apart: at w >= d the "
+                         "tubes touch)", w)
+    _within_fold(s, max_half_separation(w), f"tubes of radius w = {w:g}")
+    if s.plate is not None:
+        raise SceneError(p, "plate", "no [plate] with [rings] tube_radius > 0 (the plate "
+                         "y = 0 would pass through both wires)")
+    mirrors = set(s.symmetry.mirrors)
+    if "z" not in mirrors or not mirrors & {"x", "y"}:
+        raise SceneError(p, "symmetry.mirrors", 'a list holding "z" and "x" or "y" with '
+                         "[rings] tube_radius > 0 (the film is stored above z = 0, on one "
+                         "tube, and its SPB ends on a mirror)", list(s.symmetry.mirrors))
+    if s.friction is not None:
+        raise SceneError(p, "friction", "no [friction] with [rings] tube_radius > 0 (the "
+                         "film between tubes is a static solve: its SPB slides freely)")
+    if s.geometry.start == "exact_catenoid":
+        raise SceneError(p, "geometry.start", '"relaxed" with [rings] tube_radius > 0 (the '
+                         "exact free film is the start)", s.geometry.start)
+
+
+def _no_tubes(s: Scene) -> None:
+    """Only the catenoid's rings may be tubes."""
+    if s.rings is not None and s.rings.thick:
+        raise SceneError(s.path, "rings.tube_radius", '0 unless geometry.kind = "catenoid" '
+                         "(the tubes are the catenoid's two coaxial rings)",
+                         s.rings.tube_radius)
 
 
 def _exact_start_refused(s: Scene) -> None:
@@ -59,6 +108,8 @@ def _ring_rod(s: Scene) -> None:
     """No [plate] (the rod is the wall); the mirrors the rod allows; the rod inside the
     ring; no stretch; a film that exists between the SPB and the ring."""
     p, g = s.path, s.geometry
+    _no_tubes(s)
+    _within_fold(s, D_CRITICAL, "rings of wire of zero thickness")
     if s.geometry.start == "exact_catenoid":
         _exact_start_refused(s)
     if s.plate is not None:
@@ -88,6 +139,8 @@ def _ring_rod(s: Scene) -> None:
 def _frame(s: Scene) -> None:
     """One source of the contour, a [plate], no [friction], the mirrors a frame allows."""
     p, f = s.path, s.frame
+    _no_tubes(s)
+    _within_fold(s, D_CRITICAL, "rings of wire of zero thickness")
     if s.geometry.start == "exact_catenoid":
         _exact_start_refused(s)
     if bool(f.run) == bool(f.contour):
@@ -141,12 +194,62 @@ def _cell_vertices(s: Scene) -> tuple[int, int]:
     return initial, max(initial, during)
 
 
+def _mobius(s: Scene) -> None:
+    """A one-sided film on the boundary of a band: nothing but its wire (no plate, no
+    rings), stored whole, static; a boundary that closes once (an odd number of
+    half-twists) and a tube around it that does not overlap itself (below half the
+    distance between the curve's strands and its smallest radius of curvature)."""
+    p, m = s.path, s.mobius
+    _no_tubes(s)
+    if s.plate is not None:
+        raise SceneError(p, "plate", 'no [plate] with geometry.kind = "mobius" (the wire is '
+                                     "the wall)")
+    if s.friction is not None:
+        raise SceneError(p, "friction", 'no [friction] with geometry.kind = "mobius" (a '
+                                        "static solve, its SPB free or held)")
+    if s.symmetry.mirrors:
+        raise SceneError(p, "symmetry.mirrors", '[] with geometry.kind = "mobius" (the '
+                                                "film is stored whole)", list(s.symmetry.mirrors))
+    if s.stretch.factor:
+        raise SceneError(p, "stretch.factor", '0 with geometry.kind = "mobius"', s.stretch.factor)
+    if s.geometry.start == "exact_catenoid":
+        _exact_start_refused(s)
+    curve = m.curve()
+    try:
+        check_closed(curve)
+    except CurveError as exc:
+        raise SceneError(p, "mobius.half_twists", f"a band whose boundary closes ({exc}): "
+                         "an odd whole number", m.half_twists) from None
+    th = thickness(curve)
+    if th.half_strand_distance < 1e-9:
+        raise SceneError(p, "mobius.half_twists", "an odd whole number (with an even one the "
+                         "boundary over u in [0, 4 pi) traces its curve twice: it intersects "
+                         "itself)", m.half_twists)
+    w = m.tube_radius
+    if w and w >= th.half_strand_distance:
+        raise SceneError(p, "mobius.tube_radius", f"below half the distance between the "
+                         f"curve's strands, {th.half_strand_distance:.6g} (the tube would "
+                         "overlap itself)", w)
+    if w and w >= th.radius_of_curvature:
+        raise SceneError(p, "mobius.tube_radius", f"below the curve's smallest radius of "
+                         f"curvature, {th.radius_of_curvature:.6g} (the tube would fold over "
+                         "itself on the inside of the bend)", w)
+
+
+def _mobius_vertices(s: Scene) -> tuple[int, int]:
+    """Its mesh's vertices, kept as they are (a static solve without maintenance)."""
+    n_u, n_s = s.mobius.counts(s.mesh.edge)
+    n = n_u * (n_s + 1) + (n_u * n_s if s.mobius.crossed else 0)
+    return n, n
+
+
 KINDS: dict[str, Kind] = {k.name: k for k in (
     Kind("catenoid", "", lambda s: "hemicatenoid.fe.j2" if s.plate is not None
-         else "catenoid.fe.j2", _catenoid),
+         else "tube_catenoid.fe.j2" if s.wall is not None else "catenoid.fe.j2", _catenoid),
     Kind("ring_rod", "rod", lambda s: "ring_rod.fe.j2", _ring_rod),
     Kind("frame", "frame", lambda s: "hemicatenoid.fe.j2", _frame),
     Kind("hele_shaw", "cell", lambda s: "hele_shaw.fe.j2", _hele_shaw, _cell_vertices),
+    Kind("mobius", "mobius", lambda s: "mobius_tube.fe.j2", _mobius, _mobius_vertices),
 )}
 assert tuple(KINDS) == GEOMETRY_KINDS, "scene.sections.GEOMETRY_KINDS lists the kinds here"
 

@@ -16,7 +16,7 @@ import math
 import unicodedata
 from pathlib import Path
 
-from orchestrate.physics.catenoid import catenoid
+from orchestrate.physics.catenoid import D_CRITICAL, catenoid
 from orchestrate.physics.mesh import catenoid_mesh_size
 from orchestrate.scene.kinds import KINDS
 from orchestrate.scene.sections import Scene, SceneError
@@ -59,9 +59,15 @@ def check_name(path: Path | str, key: str, name: object, limit: int = NAME_BYTES
         raise SceneError(path, key, f"{rule} ({why})", name)
 
 
+def _shape(scene: Scene):
+    """The exact catenoid the size estimate stands on (between tubes, whose films reach
+    beyond the rings' d_c, the critical one: their size differs by a few per cent)."""
+    return catenoid(min(scene.geometry.half_separation, D_CRITICAL), scene.geometry.branch)
+
+
 def stored_area(scene: Scene) -> float:
     """Area of the stored part of the initial film (R^2), from the exact catenoid."""
-    shape = catenoid(scene.geometry.half_separation, scene.geometry.branch)
+    shape = _shape(scene)
     whole = shape.area_norm * (math.pi if scene.plate is not None else 2 * math.pi)
     return whole / 2 ** len(scene.symmetry.mirrors)
 
@@ -76,7 +82,10 @@ def estimate_vertices(scene: Scene) -> tuple[int, int]:
     if own is not None:
         return own(scene)
     g, m = scene.geometry, scene.mesh
-    shape = catenoid(g.half_separation, g.branch)
+    own = KINDS[g.kind].vertices
+    if own is not None:  # a film that is no catenoid: its kind counts its mesh
+        return own(scene), own(scene)
+    shape = _shape(scene)
     initial = catenoid_mesh_size(shape, scene.domain, m.edge, m.z_grading)
     area = stored_area(scene)
     during = 4 * area / m.edge_max ** 2

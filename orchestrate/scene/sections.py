@@ -3,9 +3,8 @@
 A scene file ``runs/<name>.toml`` declares the film's geometry, the plate (if any),
 the symmetry used, the stretch, the friction law (if any), the mesh, the time
 stepping, the relaxation, when to stop and what to write. Only declared effects are
-simulated: without a wall (``[plate]``, or ``[rod]`` for the ring-and-rod film) there is
-no SPB and no contact-angle work; without
-``[friction]`` the run is a static solve.
+simulated: without a wall (``[plate]``, ``[rod]``, tubes) there is no SPB and no
+contact-angle work; without ``[friction]`` the run is a static solve.
 
 Each key carries what it expects and a check of its range (``_f``); reading and
 validating a file is :mod:`orchestrate.scene.load`. Units: lengths in ``R`` (the ring radius)
@@ -29,7 +28,9 @@ from orchestrate.physics.mesh import MIRRORS, Domain, MirrorPlane
 from orchestrate.physics.wall import Cylinder, Plane, Wall
 from orchestrate.scene.cell import Cell, Drive, Pillar
 from orchestrate.scene.fields import SceneError, _f, _nonneg, _positive, _within
+from orchestrate.scene.mobius import Mobius
 from orchestrate.scene.numerics import HealthChecks, MeshSpec, Relax, TimeStepping
+from orchestrate.scene.rings import Rings
 from orchestrate.scene.separation import Separation
 
 __all__ = ["SceneError", "SECTIONS", "TOP_KEYS", "Scene", "Separation", "MeshSpec",
@@ -47,16 +48,19 @@ class Geometry:
 
     kind: str = _f("catenoid", '"catenoid" (two coaxial rings), "ring_rod" (a ring and a rod '
                                'along its axis, [rod]), "frame" (two half rings and a '
-                               'contour on the plate, [frame]) or "hele_shaw" (a lamella '
-                               'between two plates, [cell])',
+                               'contour on the plate, [frame]), "hele_shaw" (a lamella '
+                               'between two plates, [cell]) or "mobius" (a one-sided film '
+                               'on the boundary of a band, [mobius])',
                    lambda s: s in GEOMETRY_KINDS)
     ring_radius: float = _f(1.0, "a number in [1e-9, 1e9] (R, in your length unit; in "
                                  "metres when friction gives gamma, eta, prefactor)",
                             _within(1e-9, 1e9))
-    half_separation: float = _f(0.65, f"a number in [0.05, {D_CRITICAL:.6f}] (d/R of the "
-                                      "initial catenoid; below 0.05 R the film is a band "
-                                      "too narrow to mesh, above d_c there is no catenoid)",
-                                lambda d: 0.05 <= d <= D_CRITICAL)
+    half_separation: float = _f(0.65, f"a number in [0.05, d_c] (d/R of the initial "
+                                      "catenoid; below 0.05 R the film is a band too narrow "
+                                      "to mesh, above d_c there is no catenoid: d_c = "
+                                      f"{D_CRITICAL:.6f} for rings of wire of zero thickness, "
+                                      "the fold d_c(w) for [rings] tube_radius = w)",
+                                lambda d: 0.05 <= d < 1)
     branch: str = _f("stable", '"stable" or "unstable"', lambda s: s in ("stable", "unstable"))
     start: str = _f("relaxed", '"relaxed" (the film in equilibrium with the plate, its SPB '
                                'sliding freely: Psi = pi/2) or "exact_catenoid" (the exact '
@@ -68,7 +72,7 @@ class Geometry:
 
 
 #: The geometries a scene may declare (``geometry.kind``).
-GEOMETRY_KINDS = ("catenoid", "ring_rod", "frame", "hele_shaw")
+GEOMETRY_KINDS = ("catenoid", "ring_rod", "frame", "hele_shaw", "mobius")
 
 
 @dataclass(frozen=True)
@@ -83,7 +87,7 @@ class Rod:
     spb_height: float = _f(0.1, "a number (s0/R): the SPB's height on the rod at the start "
                                 "(below geometry.ring_height)", math.isfinite)
 
-    def wall(self) -> Wall:
+    def wall(self, half_separation: float) -> Wall:
         """The rod's surface, which carries the SPB."""
         return Cylinder(self.radius, self.offset)
 
@@ -94,7 +98,7 @@ class Plate:
 
     thickness: float = _f(0.008, "a number in [0, 0.5) (t/R)", lambda t: 0 <= t < 0.5)
 
-    def wall(self) -> Wall:
+    def wall(self, half_separation: float) -> Wall:
         """The plate's face ``y = t/2``, which carries the SPB."""
         return Plane(self.thickness / 2)
 
@@ -245,10 +249,12 @@ class Scene:
     geometry: Geometry = field(default_factory=Geometry)
     plate: Plate | None = None
     rod: Rod | None = None
+    rings: Rings | None = None
     frame: Frame | None = None
     cell: Cell | None = None
     drive: Drive | None = None
     pillar: Pillar | None = None
+    mobius: Mobius | None = None
     symmetry: Symmetry = field(default_factory=Symmetry)
     stretch: Stretch = field(default_factory=Stretch)
     friction: Friction | None = None
@@ -267,10 +273,10 @@ class Scene:
     @property
     def walls(self) -> tuple[Wall, ...]:
         """The walls the film's SPBs lie on, one per declared section of
-        :data:`WALL_SECTIONS` (the plate's face, the rod; the cell's plate and its
-        pillar), in that order."""
-        return tuple(getattr(self, k).wall() for k in WALL_SECTIONS
-                     if getattr(self, k) is not None)
+        :data:`WALL_SECTIONS` that declares one (the plate's face, the rod, the rings'
+        tube; the cell's plate and its pillar), in that order."""
+        return tuple(w for k in WALL_SECTIONS if getattr(self, k) is not None
+                     for w in [getattr(self, k).wall(self.geometry.half_separation)] if w)
 
     @property
     def wall(self) -> Wall | None:
@@ -319,7 +325,7 @@ class Scene:
     def domain(self) -> Domain:
         """The meshed part of the film: the mirrors and the plate of this scene."""
         return Domain(frozenset(self.symmetry.mirrors), self.plate_half_thickness,
-                      rod=self.rod is not None)
+                      rod=self.rod is not None, tube=self.rings is not None and self.rings.thick)
 
     @property
     def zip_width(self) -> float:
@@ -339,17 +345,19 @@ class Scene:
         return self.length_unit / self.v0 if self.dynamic else 1.0
 
 
-#: The sections that declare a wall (each has a ``wall()``), in the order of
-#: :attr:`Scene.walls`: the plate or the rod of a ring film; the cell's plate and its
-#: pillar.
-WALL_SECTIONS = ("plate", "rod", "cell", "pillar")
+#: The sections that may declare a wall (each has a ``wall(half_separation)``, None
+#: when it declares none, for rings at ``z = +-half_separation``), in the order of
+#: :attr:`Scene.walls`: the plate, the rod or the rings' tube of a ring film; the cell's
+#: plate and its pillar.
+WALL_SECTIONS = ("plate", "rod", "rings", "cell", "pillar")
 #: The sections that declare the film's mirror planes (each has a ``mirrors()``).
 MIRROR_SECTIONS = ("cell",)
 #: The sections that declare the length unit: its key there and its symbol.
 LENGTH_SECTIONS = {"cell": ("gap", "h")}
 
-SECTIONS = {"geometry": Geometry, "plate": Plate, "rod": Rod, "frame": Frame, "cell": Cell,
-            "drive": Drive, "pillar": Pillar, "symmetry": Symmetry, "stretch": Stretch,
-            "friction": Friction, "mesh": MeshSpec, "time": TimeStepping, "relax": Relax,
-            "stop": Stop, "health": HealthChecks, "separation": Separation, "output": Output}
+SECTIONS = {"geometry": Geometry, "plate": Plate, "rod": Rod, "rings": Rings, "frame": Frame,
+            "cell": Cell, "drive": Drive, "pillar": Pillar, "mobius": Mobius,
+            "symmetry": Symmetry, "stretch": Stretch, "friction": Friction, "mesh": MeshSpec,
+            "time": TimeStepping, "relax": Relax, "stop": Stop, "health": HealthChecks,
+            "separation": Separation, "output": Output}
 TOP_KEYS = {"name": str, "description": str, "template": str, "datafile": str, "preset": str}

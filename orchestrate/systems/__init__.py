@@ -7,7 +7,8 @@ the engine) or static (solved once):
 ==================  =======  =================================================  =========================
 ``geometry.kind``   dynamic  what                                               module
 ==================  =======  =================================================  =========================
-``catenoid``        no       a film between two rings (a plate: hemicatenoid),   :mod:`.catenoid`
+``catenoid``        no       a film between two rings (a plate: hemicatenoid;    :mod:`.catenoid`
+                             tubes: rings of wire of finite thickness),
                              relaxed, with its stability
 ``catenoid``        yes      the hemicatenoid's collapse, its pinch and cuts     :mod:`.hemicatenoid`
 ``ring_rod``        yes      an SPB climbing a rod inside a ring                 :mod:`.ring_rod`
@@ -15,6 +16,8 @@ the engine) or static (solved once):
 ``frame``           no       a film on a fixed frame (Fig 5)                     :mod:`.frame`
 ``hele_shaw``       yes      a lamella pushed through a Hele-Shaw cell, past a   :mod:`.hele_shaw`
                              pillar (its events: :mod:`.pillar`)
+``mobius``          no       the one-sided film on a band's boundary, its SPB    :mod:`.mobius`
+                             on a tube around it (free or held), with stability
 ==================  =======  =================================================  =========================
 
 Adding a system is one module here (registered, and imported below), its scene
@@ -57,4 +60,4 @@ def initial_datafile(scene: Scene) -> str:
 
 
 # the systems register themselves on import
-from orchestrate.systems import catenoid, frame, hele_shaw, hemicatenoid, ring_rod  # noqa: E402,F401
+from orchestrate.systems import catenoid, frame, hele_shaw, hemicatenoid, mobius, ring_rod  # noqa: E402,F401
