@@ -91,7 +91,7 @@ class Surface(MeshMaintenance):
         self._track_sent = self._measuring = False
         self.near_next = False  # the next sweep's export may be theirs alone
         self.may_touch = True  # a vertex may lie on the plate face (else no release_plate)
-        self.area = float("nan")  # total_area (R^2) with the last export
+        self.last_area = float("nan")  # total_area (R^2) read with the last export
         self.moved = (math.inf, 1.0)  # measured sweep: largest vertex move, mean edge (R)
         self._pinned = False  # the last sweep held some plate contacts fixed
         self._last: Mesh | None = None  # the last export, whole or positions only
@@ -174,7 +174,7 @@ class Surface(MeshMaintenance):
 
     def _read_export(self, out: str) -> Mesh:
         m = re.search(r"@A (\S+)", out)
-        self.area = float(m.group(1)) if m else float("nan")
+        self.last_area = float(m.group(1)) if m else float("nan")
         if self._mode == "near":
             self._last = read_tracked(self._export, self._last, self.tracked)
         elif self._mode == "positions":

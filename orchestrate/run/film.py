@@ -146,7 +146,7 @@ class Film:
         s = self.surface
         self.near = mesh if mesh is not None else s.export()
         self.whole = s.whole if mesh is not None else True
-        self._area = s.area * self.scale
+        self._area = s.last_area * self.scale
         if self.gas_body is not None:
             self.gas = gas if gas is not None else s.gas()
         if self.topology is None or self.topology.faces is not self.near.faces:
