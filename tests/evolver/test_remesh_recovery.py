@@ -9,6 +9,7 @@ import pytest
 
 from analysis.kernel import runformat as fmt
 from orchestrate.evolver import surface
+from orchestrate.evolver.remeshing import RemeshBroke
 from orchestrate.run.engine import Engine
 from orchestrate.systems import system_for
 from orchestrate.run.rundir import RunDir
@@ -36,7 +37,7 @@ def test_a_remesh_that_breaks_evolver_restarts_it_on_the_film_before(tmp_path, m
             return real(self, *args, **kwargs)
         calls.append(args)
         if len(calls) == 1:
-            raise surface.RemeshBroke("Evolver reported: WARNING 1919: Really strange "
+            raise RemeshBroke("Evolver reported: WARNING 1919: Really strange "
                                       "configuration around deleted edge 1")
         return real(self, *args, **kwargs)
 
@@ -60,13 +61,13 @@ def test_a_start_that_fails_stops_evolver_and_says_why(tmp_path, monkeypatch):
     scene = load_scene(ROOT / "runs" / "hemicatenoid_n23_s5_quick.toml")
 
     def broken(self, *args, **kwargs):
-        raise surface.RemeshBroke("Evolver reported: WARNING 1919: Really strange "
+        raise RemeshBroke("Evolver reported: WARNING 1919: Really strange "
                                   "configuration around deleted edge 1")
 
     monkeypatch.setattr(surface.Surface, "remesh_edges", broken)
     monkeypatch.setattr("orchestrate.run.maintenance.needs_remesh", lambda *a, **k: True)
     with RunDir(tmp_path / "run") as rd:
-        with pytest.raises(surface.RemeshBroke):
+        with pytest.raises(RemeshBroke):
             Engine(system_for(scene), rd).run()
     status = json.loads((tmp_path / "run" / fmt.SUMMARY).read_text())["status"]
     assert "RemeshBroke" in status and "1919" in status
