@@ -257,7 +257,7 @@ $(OUT)/tube_catenoid/summary.json: $(CODE) | setup
 mobius: $(OUT)/mobius_static/summary.json ## the Moebius film on its tube: w -> 0, continuation in the band's half-width, where its branch ends (~20 CPU min)
 $(OUT)/mobius_static/summary.json: $(CODE) | setup
 	@$(call claim,$(@D),output)
-	$(PY) -m orchestrate.studies.mobius_static --out $(@D) $(if $(SMOKE),--edge 0.1 --w 0.08 --widths 0.5 0.6 --continuation-w 0.0 --neck-widths --fold-edges --fold-tube)
+	$(PY) -m orchestrate.studies.mobius_static --out $(@D) $(if $(SMOKE),--edge 0.1 --w 0.08 --widths 0.5 0.6 --continuation-w 0.0 --neck-widths --neck-meshes --fold-edges --fold-tube)
 
 bench-cost: $(OUT)/bench/cost.csv ## CPU per step against vertex count, the floor, Python's fixed and per-vertex parts, the scenes (~15 CPU min)
 $(OUT)/bench/cost.csv: $(CODE) | setup
