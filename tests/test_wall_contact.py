@@ -4,6 +4,7 @@ an SPB born where the film touches it and the junction of two SPBs
 (orchestrate/run/topology.py), the junction's laws (orchestrate/physics/spb.py)."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -16,7 +17,8 @@ from orchestrate.physics.pinch import check_disc
 from orchestrate.physics.spb import (junction_cos_psi, junction_velocity, shared_tangent,
                                      spb_chains)
 from orchestrate.physics.wall import Plane, UprightCylinder
-from orchestrate.physics.wall_contact import WallContactError, junction, spb_birth, touching
+from orchestrate.physics.wall_contact import (WallContactError, junction, spb_birth, spb_join,
+                                              touching)
 from orchestrate.run.topology import Topology
 
 A, ZP = 0.5, 1.5
@@ -68,6 +70,40 @@ def test_a_contact_away_from_the_border_is_refused():
     assert len(inner) == 1
     with pytest.raises(WallContactError, match="away from its border"):
         spb_birth(mesh, PILLAR, inner)
+
+
+def pressed_beside_the_spb():
+    """The film after its SPB was born on the pillar, with a free vertex of a facet on
+    two neighbouring SPB vertices pressed onto the pillar's face (as the one-sided
+    constraint holds it): (the film, that vertex, that facet's index)."""
+    born = spb_birth(pressed_lamella(), PILLAR, touching(pressed_lamella(), PILLAR, 1e-9))
+    on = born.on_constraint("pillar")
+    k = int(np.flatnonzero(on[born.faces].sum(axis=1) == 2)[0])
+    v = int(next(u for u in born.faces[k] if not on[u]))
+    points = born.points.copy()
+    points[v] = PILLAR.project(points[v][None])[0]
+    return replace(born, points=points), v, k
+
+
+def test_film_pressed_beside_the_spb_joins_it_where_it_lies():
+    mesh, v, k = pressed_beside_the_spb()
+    joined = spb_join(mesh, PILLAR, np.array([v]))
+    check_disc(joined)
+    # no vertex moves and none leaves; only the facet lying wholly on the pillar goes
+    assert np.array_equal(joined.points, mesh.points)
+    assert np.array_equal(joined.faces, np.delete(mesh.faces, k, axis=0))
+    (chain,) = spb_chains(joined, "pillar", cell_mirrors(2.0))
+    assert v in chain.vertices and len(chain.vertices) == len(
+        spb_chains(mesh, "pillar", cell_mirrors(2.0))[0].vertices) + 1
+
+
+def test_a_pressed_vertex_the_join_cannot_put_on_the_border_is_refused():
+    mesh, v, k = pressed_beside_the_spb()
+    on = mesh.on_constraint("pillar")
+    far = int(np.flatnonzero(~on & ~np.isin(np.arange(len(on)),
+                                            mesh.faces[on[mesh.faces].any(axis=1)]))[0])
+    with pytest.raises(WallContactError, match="no facet"):  # no facet of it on the pillar
+        spb_join(mesh, PILLAR, np.array([far]))
 
 
 def joined_spbs():

@@ -8,6 +8,16 @@ film's new border there, put on the wall, is the new SPB. Born as the smallest p
 true contact patch by the time the film takes to press one edge's worth onto the wall
 (its gap there is ``~ edge^2 / (2 radius)``): a kick of second order in the edge.
 
+Film pressed on the wall beside an SPB there already joins it where it lies
+(:func:`spb_join`): the touching vertices, held on the face by the one-sided constraint,
+go onto the wall's constraint as they are, and only the facets that then lie wholly on
+the wall (every vertex on it) are cut off, so that the touching vertices are on the
+film's border. No vertex moves. The fan cut of :func:`spb_birth` would instead remove
+facets that do not press on the wall and snap their outer vertices onto it (measured on
+the sweep's ``a/h = 0.75``, ``V = 0.1``: a vertex 0.15 edge off the face, after which
+its SPB vertex pulled back at ``cos Psi = -0.74`` and the energy balance was 20 % off
+for a dozen steps, until the SPB crossed itself).
+
 Where an SPB on one wall meets the SPB on another across a mirror's border (the plate
 SPB's end on ``x = 0`` and the pillar SPB's end on its generator, closing in on the
 corner where the pillar stands on the plate), :func:`junction` contracts the border
@@ -74,6 +84,40 @@ def spb_birth(mesh: Mesh, wall: Wall, touch: np.ndarray) -> Mesh:
     except PinchError as exc:
         raise WallContactError(f"cutting the film where it touches the {wall.label}: "
                                f"{exc}") from None
+    return out
+
+
+def spb_join(mesh: Mesh, wall: Wall, touch: np.ndarray) -> Mesh:
+    """The film pressed on ``wall`` at the vertices ``touch`` beside its SPB there, joined
+    to the SPB where it lies (module docstring): the touching vertices put on the
+    wall's constraint, the facets of a touching vertex with every vertex on the wall
+    cut off. Raises :class:`WallContactError` unless every touching vertex is then on
+    the border of a disc (a vertex pressed on the wall with film all round it, or with
+    no facet on the wall: the fan cut of :func:`spb_birth` is the contact then)."""
+    if wall.label not in mesh.labels:
+        raise WallContactError(f"the film declares no constraint {wall.label!r}")
+    k = mesh.labels.index(wall.label)
+    on = mesh.on.copy()
+    on[touch, k] = True
+    doomed = on[mesh.faces, k].all(axis=1) & np.isin(mesh.faces, touch).any(axis=1)
+    if not doomed.any():
+        raise WallContactError(f"no facet of the touching vertices lies on the {wall.label}")
+    faces = mesh.faces[~doomed]
+    used = np.zeros(len(mesh.points), bool)
+    used[faces.ravel()] = True
+    border = np.zeros(len(mesh.points), bool)
+    border[border_edges(faces).ravel()] = True
+    if not (used[touch] & border[touch]).all():
+        raise WallContactError(f"a vertex pressed on the {wall.label} would not be on the "
+                               f"film's border")
+    new_index = np.cumsum(used) - 1
+    out = Mesh(points=mesh.points[used].copy(), faces=new_index[faces], labels=mesh.labels,
+               on=on[used], ring=mesh.ring[used].copy(), param=mesh.param[used].copy(),
+               fixed=np.zeros(int(used.sum()), bool))
+    try:
+        check_disc(out)
+    except PinchError as exc:
+        raise WallContactError(f"joining the film pressed on the {wall.label}: {exc}") from None
     return out
 
 

@@ -142,10 +142,12 @@ class Lamella(System):
     # -- events and the end ---------------------------------------------------------
     def on_failure(self, film: Film, state: LoopState, attempt: Attempt,
                    remedies: int) -> Event | None:
-        """A film pressed on the pillar before its contact was seen: the contact."""
+        """A film pressed on the pillar before its contact was seen: the contact; later,
+        one pressed on it beside its SPB whose relaxation alone failed: the join."""
         if self.passage is None:
             return None
-        return self.passage.on_failure(film, state, attempt.result.dt)
+        return self.passage.on_failure(film, state, attempt.result.dt,
+                                       tuple(attempt.health.failed))
 
     def after_step(self, film: Film, state: LoopState, row: dict) -> list[Event]:
         """The pillar's events (contact, detachment, division); the end at ``t_max``, or

@@ -35,7 +35,8 @@ import numpy as np
 from analysis.kernel import runformat as fmt
 from orchestrate.physics.pinch import PinchError
 from orchestrate.physics.remesh import local_edge_length
-from orchestrate.physics.wall_contact import WallContactError, junction, spb_birth, touching
+from orchestrate.physics.wall_contact import (WallContactError, junction, spb_birth,
+                                                spb_join, touching)
 from orchestrate.run.attempt import Event, EventKind
 from orchestrate.run.film import Film
 from orchestrate.run.state import LoopState
@@ -102,26 +103,39 @@ class PillarPassage:
                 setattr(cs, f"{attr}_speed", (now - was) / dt)
             setattr(cs, f"{attr}_at", now)
 
-    def on_failure(self, film: Film, state: LoopState, dt: float) -> Event | None:
+    def on_failure(self, film: Film, state: LoopState, dt: float,
+                   failed: tuple[str, ...] = ()) -> Event | None:
         """A step whose film pressed on the pillar before the contact was seen (its
         relaxation, held by the pillar's face, did not converge): the contact, now; or,
-        later, the film pressed on the pillar beside its SPB."""
+        later, the film pressed on the pillar beside its SPB, when the relaxation is all
+        that failed (``failed``: the step's failed checks). The face does no work, so a
+        film pressed on it does not raise ``A - pV`` or fold: a step that did is undone
+        by its remedy, its vertices on the pillar being where the step threw them
+        (measured at 8 rows: one Newton sweep raised ``A - pV`` by 0.28 and moved free
+        vertices by up to 0.33 h onto the face, against the SPB's 0.013 h)."""
         if state.system.phase == "approach":
             found = self._contact(film, state, state.tau, state.tau + dt)
             return found[0] if found else None
-        if state.system.phase in ("contact", "wrapping"):
+        if state.system.phase in ("contact", "wrapping") and set(failed) <= {"relaxation"}:
             return self._pressed(film, state)
         return None
 
     def _pressed(self, film: Film, state: LoopState) -> Event | None:
         """Film beside the pillar's SPB pressed onto the pillar (where the SPB meets the
-        plate, the film there wedged between them): it joins the SPB, as at the
-        contact (a plate SPB vertex it reaches becomes the junction)."""
+        plate, the film there wedged between them): it joins the SPB where it lies
+        (``spb_join``: no vertex moves), or, when the touching vertices would not be on
+        the film's border so, by the contact's fan cut (a plate SPB vertex it reaches
+        becomes the junction)."""
         touch = touching(film.mesh, self.wall, TOUCH)
         if not len(touch) or state.system.phase not in ("contact", "wrapping"):
             return None
         try:
-            cut = spb_birth(film.mesh, self.wall, touch)
+            try:
+                cut = spb_join(film.mesh, self.wall, touch)
+            except WallContactError as exc:
+                log.info("step %d: the film pressed on the pillar is cut by its fan: %s",
+                         state.step, exc)
+                cut = spb_birth(film.mesh, self.wall, touch)
         except WallContactError as exc:
             return Event(EventKind.STOP, "pressed on the pillar", ending="failed",
                          status=f"the film pressed on the pillar at step {state.step}: {exc}")
