@@ -153,17 +153,13 @@ def test_the_lamella_figure_and_movie_from_fresh_runs(quick_run, tmp_path):
 
 
 @pytest.mark.physics
-@pytest.mark.xfail(strict=True, reason=(
-    "at 8 rows the passage stops at step 234 on folded facets after film beside the "
-    "pillar's SPB joins it (docs/lamella.md, the pillar): it ran through before new SPB "
-    "vertices next to a mirror end were placed on the cubic through the mirror image, a "
-    "1.3e-3 h change of one vertex; the join is not robust yet"))
 def test_the_passage_converges_with_the_mesh(tmp_path):
     """contact_t, detach_t and the pressure peak at 4, 6, 8 rows (make lamella-convergence;
     docs/lamella.md, "The pillar"): measured, contact_t second order (implied 2.2),
-    detach_t changing by 0.89 then 0.13 h/v0 (about 0.05 is the run's own sensitivity at
-    8 rows: a checkpoint's restart moved it so), the peak within 0.4 % of the finest; 12
-    and 16 rows break down just after the contact."""
+    detach_t changing by 0.82 then 0.27 h/v0 (about 0.05 is the run's own sensitivity at
+    8 rows: the one-sided quadratic placement of one new SPB vertex, 1.3e-3 h away, moved
+    it so), the peak within 0.3 % of the finest; 12 and 16 rows break down just after the
+    contact."""
     rows = study.pillar_study(tmp_path)
     assert [r["outcome"] for r in rows] == ["detached"] * 3
     h = [r["edge"] for r in rows]
