@@ -111,8 +111,8 @@ def markdown(rows: list[dict], edges: tuple[float, ...] = EDGES) -> str:
     return "\n".join(lines) + "\n"
 
 
-#: The passage breaks down just after the contact on finer meshes (measured: 12 and 16
-#: rows, a sliver or Evolver's volume projection within 0.12 h/v0 of the contact).
+#: Finer meshes are dearer (12 and 16 rows detach, measured once: detach_t 11.33 and
+#: 11.50 h/v0, docs/lamella.md "The pillar").
 PILLAR_ROWS = (4, 6, 8)
 
 

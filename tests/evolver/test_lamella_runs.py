@@ -158,8 +158,8 @@ def test_the_passage_converges_with_the_mesh(tmp_path):
     docs/lamella.md, "The pillar"): measured, contact_t second order (implied 2.2),
     detach_t changing by 0.82 then 0.27 h/v0 (about 0.05 is the run's own sensitivity at
     8 rows: the one-sided quadratic placement of one new SPB vertex, 1.3e-3 h away, moved
-    it so), the peak within 0.3 % of the finest; 12 and 16 rows break down just after the
-    contact."""
+    it so), the peak within 0.3 % of the finest; 12 and 16 rows (11.33, 11.50) show
+    detach_t nearer first order than the three meshes imply."""
     rows = study.pillar_study(tmp_path)
     assert [r["outcome"] for r in rows] == ["detached"] * 3
     h = [r["edge"] for r in rows]
