@@ -254,7 +254,7 @@ $(OUT)/tube_catenoid/summary.json: $(CODE) | setup
 	@$(call claim,$(@D),output)
 	$(PY) -m orchestrate.studies.tube_catenoid --out $(@D) $(if $(SMOKE),--edges 0.1 0.05 --cases 0.6:0.1 --critical 0.05 --critical-edges 0.1 0.05 --tol 1e-4)
 
-mobius: $(OUT)/mobius_static/summary.json ## the Moebius film on its tube: w -> 0, continuation in the band's half-width, where its branch ends (~20 CPU min)
+mobius: $(OUT)/mobius_static/summary.json ## the Moebius film on its tube: w -> 0, continuation in the band's half-width, where its branch ends (~1 h wall on a shared 2-core machine)
 $(OUT)/mobius_static/summary.json: $(CODE) | setup
 	@$(call claim,$(@D),output)
 	$(PY) -m orchestrate.studies.mobius_static --out $(@D) $(if $(SMOKE),--edge 0.1 --w 0.08 --widths 0.5 0.6 --continuation-w 0.0 --neck-widths --neck-meshes --fold-edges --fold-tube)
