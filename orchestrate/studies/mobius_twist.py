@@ -2,8 +2,8 @@
 SPB moved by the friction law, quasi-statically (a prototype outside the step engine).
 
 Usage: ``python -m orchestrate.studies.mobius_twist [--out runs/mobius_twist] [--w 0.02]
-[--edge 0.025] [--beyond 0.002] [--n 1] [--dt 0.002] [--steps 2000]`` (``make
-mobius-twist``).
+[--edge 0.025] [--beyond 0.002] [--n 1] [--dt 0.002] [--steps 2000]`` (no make target
+yet: a prototype, not run to a result; docs/tube-walls.md).
 
 The quasi-static friction model needs a film that is stable with its SPB held and
 unstable with it free. The free film's branch, followed in the band's half-width ``b``
