@@ -348,18 +348,26 @@ def catenoid_mesh(shape: Catenoid, domain: Domain, edge: float,
             ring.append(ring_j)
             param.append(phi if ring_j else math.nan)
 
-    def vid(i: int, j: int) -> int:
-        return j * ncol + (i % ncol if closed else i)
-
-    faces = []
-    for j in range(nz):
-        for i in range(nphi):
-            v00, v10, v01, v11 = vid(i, j), vid(i + 1, j), vid(i, j + 1), vid(i + 1, j + 1)
-            if (i + j) % 2 == 0:  # alternate the diagonals: no preferred direction
-                faces += [(v00, v10, v11), (v00, v11, v01)]
-            else:
-                faces += [(v00, v10, v01), (v10, v11, v01)]
+    faces = grid_faces(nphi, nz, ncol, closed)
     ring_arr = np.array(ring, int)
     return Mesh(points=np.array(points, float), faces=np.array(faces, int), labels=labels,
                 on=np.array(on, bool).reshape(len(points), len(labels)), ring=ring_arr,
                 param=np.array(param, float), fixed=ring_arr > 0)
+
+
+def grid_faces(nphi: int, rows: int, ncol: int, closed: bool) -> list[tuple[int, int, int]]:
+    """Triangles of a grid of ``rows`` rows of ``nphi`` cells, vertex ``(i, j)`` at index
+    ``j * ncol + i`` (``i`` modulo ``ncol`` when ``closed``: the grid wraps around), each
+    cell cut along alternating diagonals: no preferred direction."""
+    def vid(i: int, j: int) -> int:
+        return j * ncol + (i % ncol if closed else i)
+
+    faces = []
+    for j in range(rows):
+        for i in range(nphi):
+            v00, v10, v01, v11 = vid(i, j), vid(i + 1, j), vid(i, j + 1), vid(i + 1, j + 1)
+            if (i + j) % 2 == 0:
+                faces += [(v00, v10, v11), (v00, v11, v01)]
+            else:
+                faces += [(v00, v10, v01), (v10, v11, v01)]
+    return faces

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from orchestrate.physics.mesh import Domain, Mesh
+from orchestrate.physics.mesh import Domain, Mesh, grid_faces
 
 
 class NoFilmError(ValueError):
@@ -216,17 +216,7 @@ def ring_rod_mesh(rho: float, h: float, s0: float, offset: float, domain: Domain
             ring.append(ring_j)
             param.append(phi if ring_j else math.nan)
 
-    def vid(i: int, j: int) -> int:
-        return j * ncol + (i % ncol if closed else i)
-
-    faces = []
-    for j in range(nrow):
-        for i in range(nphi):
-            v00, v10, v01, v11 = vid(i, j), vid(i + 1, j), vid(i, j + 1), vid(i + 1, j + 1)
-            if (i + j) % 2 == 0:
-                faces += [(v00, v10, v11), (v00, v11, v01)]
-            else:
-                faces += [(v00, v10, v01), (v10, v11, v01)]
+    faces = grid_faces(nphi, nrow, ncol, closed)
     ring_arr = np.array(ring, int)
     return Mesh(points=np.array(points, float), faces=np.array(faces, int), labels=labels,
                 on=np.array(on, bool).reshape(len(points), len(labels)), ring=ring_arr,

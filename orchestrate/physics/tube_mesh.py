@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from orchestrate.physics.mesh import Domain, Mesh
+from orchestrate.physics.mesh import Domain, Mesh, grid_faces
 from orchestrate.physics.torus import Torus
 from orchestrate.physics.tube import TubeCatenoid
 
@@ -93,17 +93,7 @@ def tube_catenoid_mesh(shape: TubeCatenoid, mirrors: frozenset[str], edge: float
             points.append((r * math.cos(phi), r * math.sin(phi), z))
             on.append([c in cons for c in labels])
 
-    def vid(i: int, j: int) -> int:
-        return j * ncol + (i % ncol if closed else i)
-
-    faces = []
-    for j in range(rows):
-        for i in range(nphi):
-            v00, v10, v01, v11 = vid(i, j), vid(i + 1, j), vid(i, j + 1), vid(i + 1, j + 1)
-            if (i + j) % 2 == 0:  # alternate the diagonals: no preferred direction
-                faces += [(v00, v10, v11), (v00, v11, v01)]
-            else:
-                faces += [(v00, v10, v01), (v10, v11, v01)]
+    faces = grid_faces(nphi, rows, ncol, closed)
     n = len(points)
     return Mesh(points=np.array(points, float), faces=np.array(faces, int), labels=labels,
                 on=np.array(on, bool).reshape(n, len(labels)), ring=np.zeros(n, int),
