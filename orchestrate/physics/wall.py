@@ -237,7 +237,7 @@ class Cylinder(CurvedWall):
 
 
 @dataclass(frozen=True)
-class UprightCylinder:
+class UprightCylinder(CurvedWall):
     """A pillar ``(x - x0)^2 + (z - z0)^2 = radius^2`` standing on the plate, its axis
     along ``y``; the film is outside it. Its SPB is a curve on the cylinder; ``unroll``
     maps it to ``(radius phi, y)`` with ``phi = atan2(x - x0, z0 - z)`` the angle from
@@ -266,15 +266,6 @@ class UprightCylinder:
         d, r = self._radial(points)
         return d / r[:, None]
 
-    def flatten(self, points: np.ndarray) -> np.ndarray:
-        """The points themselves: tangents are differenced in 3D, then made tangential."""
-        return np.array(points, float)
-
-    def tangential(self, vectors: np.ndarray, points: np.ndarray) -> np.ndarray:
-        n = self.normal(points)
-        v = np.array(vectors, float)
-        return v - np.einsum("ij,ij->i", v, n)[:, None] * n
-
     def project(self, points: np.ndarray) -> np.ndarray:
         """The nearest points on the cylinder (same ``y``, same azimuth)."""
         d, r = self._radial(points)
@@ -285,20 +276,6 @@ class UprightCylinder:
 
     def gap(self, points: np.ndarray) -> np.ndarray:
         return self._radial(points)[1] - self.radius
-
-    def finish_tangents(self, t: np.ndarray, points: np.ndarray) -> np.ndarray:
-        return self.tangential(t, points)
-
-    def in_wall_normals(self, t: np.ndarray, points: np.ndarray) -> np.ndarray:
-        """``N = e_r x T``: unit normals of the SPB within the cylinder's surface."""
-        return _unit(np.cross(self.normal(points), t))
-
-    def normal_part(self, force: np.ndarray, points: np.ndarray) -> np.ndarray:
-        return np.einsum("ij,ij->i", force, self.normal(points))
-
-    def move(self, points: np.ndarray, displacement: np.ndarray) -> np.ndarray:
-        """The tangential step projected radially back onto the surface."""
-        return self.project(points + self.tangential(displacement, points)) - points
 
     def unroll(self, points: np.ndarray) -> np.ndarray:
         """SPB points unrolled from the cylinder: ``(radius phi, y)``."""
