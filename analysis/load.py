@@ -171,6 +171,26 @@ def load_run(path: Path | str) -> Run:
                spb=tables[fmt.SPB], snapshots=tables[fmt.SNAPSHOTS])
 
 
+def read_system_run(path: Path, kind: str, tables: dict[str, tuple],
+                    error: type[ValueError]) -> tuple[dict, dict[str, pd.DataFrame]]:
+    """The scene (``scene.toml``) and the CSV ``tables`` (file name -> its required
+    columns, ``()`` for none) of a run directory of ``geometry.kind = kind``; ``error``
+    (the caller's error class) names a missing file, another kind, or a missing column."""
+    try:
+        with open(path / fmt.SCENE, "rb") as fh:
+            scene = tomllib.load(fh)
+        read = {name: pd.read_csv(path / name) for name in tables}
+    except FileNotFoundError as exc:
+        raise error(f"{exc.filename}: missing (is the run finished?)") from None
+    if scene.get("geometry", {}).get("kind") != kind:
+        raise error(f"{path / fmt.SCENE}: geometry.kind is not \"{kind}\"")
+    for name, cols in tables.items():
+        missing = [c for c in fmt.names(cols) if c not in read[name]]
+        if missing:
+            raise error(f"{path / name}: missing column(s) {', '.join(missing)}")
+    return scene, read
+
+
 def sweep_cases(sweep_dir: Path) -> tuple[dict, list[tuple[str, dict, Path]]]:
     """A sweep directory's ``sweep.json`` and its finished cases: ``(case, values, run
     directory)`` for every case with a ``summary.json``, in the plan's order when

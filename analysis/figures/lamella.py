@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import json
 import logging
-import tomllib
 from contextlib import ExitStack
 from dataclasses import dataclass
 from pathlib import Path
@@ -33,6 +32,7 @@ from matplotlib import animation
 
 from analysis.kernel import runformat as fmt
 from analysis.figures import style
+from analysis.load import read_system_run
 from analysis.snapshot import read as read_snapshot
 
 log = logging.getLogger(__name__)
@@ -79,22 +79,14 @@ class LamellaRun:
 def load_lamella_run(path: Path | str) -> LamellaRun:
     """Read a lamella run directory (``geometry.kind = "hele_shaw"``)."""
     path = Path(path)
+    scene, t = read_system_run(path, "hele_shaw", {
+        fmt.TIMESERIES: fmt.LAMELLA_TIMESERIES_COLUMNS, fmt.SPB: fmt.LAMELLA_SPB_COLUMNS,
+        fmt.SNAPSHOTS: ()}, LamellaRunError)
     try:
-        with open(path / fmt.SCENE, "rb") as fh:
-            scene = tomllib.load(fh)
         summary = json.loads((path / fmt.SUMMARY).read_text(encoding="utf-8"))
-        ts = pd.read_csv(path / fmt.TIMESERIES)
-        spb = pd.read_csv(path / fmt.SPB)
-        snaps = pd.read_csv(path / fmt.SNAPSHOTS)
     except FileNotFoundError as exc:
         raise LamellaRunError(f"{exc.filename}: missing (is the run finished?)") from None
-    if scene.get("geometry", {}).get("kind") != "hele_shaw":
-        raise LamellaRunError(f"{path / fmt.SCENE}: geometry.kind is not \"hele_shaw\"")
-    for table, cols, name in ((ts, fmt.LAMELLA_TIMESERIES_COLUMNS, fmt.TIMESERIES),
-                              (spb, fmt.LAMELLA_SPB_COLUMNS, fmt.SPB)):
-        missing = [c for c in fmt.names(cols) if c not in table]
-        if missing:
-            raise LamellaRunError(f"{path / name}: missing column(s) {', '.join(missing)}")
+    ts, spb, snaps = t[fmt.TIMESERIES], t[fmt.SPB], t[fmt.SNAPSHOTS]
     return LamellaRun(path, scene, summary, ts, spb, snaps)
 
 

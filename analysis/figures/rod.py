@@ -14,7 +14,6 @@ Lengths in ``R``.
 
 from __future__ import annotations
 
-import tomllib
 from fractions import Fraction
 from pathlib import Path
 from typing import Sequence
@@ -27,6 +26,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 from analysis import geometry
 from analysis.kernel import runformat as fmt
 from analysis.figures import render3d, style
+from analysis.load import read_system_run
 from analysis.snapshot import read as read_snapshot
 
 
@@ -37,18 +37,9 @@ class RodRunError(ValueError):
 def load_rod_run(path: Path | str) -> tuple[dict, pd.DataFrame, pd.DataFrame | None, pd.DataFrame]:
     """(scene, timeseries, reference or None, snapshots) of a ring-and-rod run."""
     path = Path(path)
-    try:
-        with open(path / fmt.SCENE, "rb") as fh:
-            scene = tomllib.load(fh)
-        ts = pd.read_csv(path / fmt.TIMESERIES)
-        snaps = pd.read_csv(path / fmt.SNAPSHOTS)
-    except FileNotFoundError as exc:
-        raise RodRunError(f"{exc.filename}: missing (is the run finished?)") from None
-    if scene.get("geometry", {}).get("kind") != "ring_rod":
-        raise RodRunError(f"{path / fmt.SCENE}: geometry.kind is not \"ring_rod\"")
-    missing = [c for c in fmt.names(fmt.ROD_TIMESERIES_COLUMNS) if c not in ts]
-    if missing:
-        raise RodRunError(f"{path / fmt.TIMESERIES}: missing column(s) {', '.join(missing)}")
+    scene, t = read_system_run(path, "ring_rod", {
+        fmt.TIMESERIES: fmt.ROD_TIMESERIES_COLUMNS, fmt.SNAPSHOTS: ()}, RodRunError)
+    ts, snaps = t[fmt.TIMESERIES], t[fmt.SNAPSHOTS]
     ref = pd.read_csv(path / fmt.REFERENCE) if (path / fmt.REFERENCE).exists() else None
     return scene, ts, ref, snaps
 
