@@ -269,8 +269,7 @@ class Film:
         idx, _ = self.movable()
         m = self.near
         disp = targets - m.points[idx]
-        disp = self.wall.move(m.points[idx], disp) if len(self.walls) < 2 else \
-            self.topology.within_walls(self.walls, m.points, disp)
+        disp = self.topology.within_walls(self.walls, m.points, disp)
         self.clamped = clamp_to_mirrors(m, idx, disp, self.mirrors)
         all_spb = self.topology.spb
         all_disp = np.zeros((len(all_spb), 3))
@@ -280,7 +279,8 @@ class Film:
                             mesh_spec.carry == "rigid", self.mirrors,
                             candidates=self.neighbourhood.free)
         self.carried = len(carry.index)
-        axes = self.wall.axes if len(self.walls) < 2 else "xyz"
+        # the coordinates a move sets: those of any of the walls (a plate's "xz" alone)
+        axes = "".join(a for a in "xyz" if any(a in w.axes for w in self.walls))
         self.surface.set_positions(m.ids[idx], m.points[idx] + disp, axes=axes, defer=True)
         if len(carry.index):
             # the carried displacements are multiples of the SPB's, within the wall's axes
@@ -364,7 +364,7 @@ class Film:
             return plate_contact.classify(self.near, [], np.zeros(0, int), 0.0, 0.0)
         half, m = self.wall.offset, self.near
         off = self.neighbourhood.off_plate
-        on = off[m.points[off, 1] - half <= plate_contact.ON_FACE]
+        on = off[self.wall.gap(m.points[off]) <= plate_contact.ON_FACE]
         return plate_contact.classify(m, self.chains, on, self.scene.stop.pinch_radius, half)
 
     def _change(self, before_cos: np.ndarray, before: np.ndarray | None) -> float:
