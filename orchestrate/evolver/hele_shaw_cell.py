@@ -68,10 +68,6 @@ class CellFilm:
         """``(volume, p_E)`` of the gas body (``h^3``, ``1/h``); ``(0, 0)`` without one."""
         return self.surface.gas() if self.drive else (0.0, 0.0)
 
-    def set_volume(self, volume: float) -> None:
-        """Prescribe the gas volume (``h^3``): the flux drive's step (with the next batch)."""
-        self.surface.set_gas_volume(volume)
-
     # -- relaxation -----------------------------------------------------------------
     def contact(self, mesh: Mesh, p_evolver: float) -> Contact:
         """``cos Psi`` along the SPB of ``mesh`` under the gas pressure ``p_evolver``."""

@@ -105,12 +105,6 @@ class Torus(CurvedWall):
         ``mesh.edge_max``)."""
         return None
 
-    def meridian_curvature(self) -> float:
-        """Normal curvature of the torus along its cross-section circle: ``1/w`` (1/R),
-        the boundary term's curvature for a film whose normal at the SPB lies in the
-        meridian plane (an axisymmetric film)."""
-        return 1.0 / self.tube_radius
-
     def level(self, points: np.ndarray) -> np.ndarray:
         """The datafile's constraint function ``(rho - R)^2 + (z - h)^2 - w^2`` (R^2): what
         Evolver holds at zero on the vertices of the SPB."""
