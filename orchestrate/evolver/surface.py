@@ -79,6 +79,9 @@ class Surface(MeshMaintenance):
         self.one_sided = self.wall is not None and self.wall.one_sided
         self._sided = tuple(w for w in self.walls if w.one_sided)  # a plate, a pillar
         self._gas_ready = not body  # the first sweep with a body needs init_gas first
+        self._body = body
+        #: (volume, pressure) of the gas body read with the last export (``gas_state``)
+        self.last_gas = (0.0, 0.0)
         self._scratch = Path(tempfile.mkdtemp(prefix="film-", dir=_scratch_root()))
         self._export = self._scratch / "export.bin"
         self._moves = self._scratch / "moves.cmd"
@@ -170,11 +173,14 @@ class Surface(MeshMaintenance):
             self._track_sent = True
         what = {"whole": "export_film", "positions": "export_positions",
                 "near": "export_near"}[self._mode]
-        return f'{what} >>> "{self._export}"; printf "@A %.17g\\n", total_area'
+        gas = "; gas_state" if self._body else ""  # the body's state, read with it
+        return f'{what} >>> "{self._export}"; printf "@A %.17g\\n", total_area{gas}'
 
     def _read_export(self, out: str) -> Mesh:
         m = re.search(r"@A (\S+)", out)
         self.last_area = float(m.group(1)) if m else float("nan")
+        if self._body:
+            self.last_gas = self._gas_state(out, "the export")
         if self._mode == "near":
             self._last = read_tracked(self._export, self._last, self.tracked)
         elif self._mode == "positions":
@@ -354,11 +360,13 @@ class Surface(MeshMaintenance):
     def gas(self) -> tuple[float, float]:
         """``(volume, pressure)`` of the datafile's gas body (``gas_state``): the fixed
         pressure or the Lagrange multiplier of a prescribed volume, Evolver's units."""
-        out = self._run("gas_state")
+        return self._gas_state(self._run("gas_state"), "gas_state")
+
+    def _gas_state(self, out: str, command: str) -> tuple[float, float]:
         m = re.search(r"@GAS (\S+) (\S+)", out)
         if not m:
             raise EvolverError("gas_state printed nothing (a datafile without the gas "
-                               "body of a drive?)", command="gas_state", tail=out,
+                               "body of a drive?)", command=command, tail=out,
                                datafile=self.ev.datafile)
         return float(m.group(1)), float(m.group(2))
 

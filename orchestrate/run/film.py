@@ -139,16 +139,16 @@ class Film:
         return self.near
 
     # -- reading the film -----------------------------------------------------------
-    def refresh(self, mesh: Mesh | None = None, gas: tuple[float, float] | None = None) -> None:
+    def refresh(self, mesh: Mesh | None = None) -> None:
         """Export the mesh (or take ``mesh``, just exported: the whole film, or its
         neighbourhood alone) and recompute SPB chains and contact angles; with a gas
-        body, read its volume and pressure (or take ``gas``, the film's own)."""
+        body, its volume and pressure read with that export."""
         s = self.surface
         self.near = mesh if mesh is not None else s.export()
         self.whole = s.whole if mesh is not None else True
         self._area = s.last_area * self.scale
         if self.gas_body is not None:
-            self.gas = gas if gas is not None else s.gas()
+            self.gas = s.last_gas
         if self.topology is None or self.topology.faces is not self.near.faces:
             self.topology = Topology.of(self.near, self.walls,
                                         lambda chain: self.moving(chain, self.near),
